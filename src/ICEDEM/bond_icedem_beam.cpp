@@ -1,0 +1,408 @@
+/* ----------------------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+
+   bond_style icedem/beam: the 2D elastic beam of Riikila et al. (2015),
+   Eqs. 1-4, with axial and bending damping.  The force law lives in
+   icedem_kernel.h; this file is the LAMMPS plumbing around it.
+------------------------------------------------------------------------- */
+
+#include "bond_icedem_beam.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_icedem_beam_history.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <utility>
+
+using namespace LAMMPS_NS;
+using ICEDEM::BeamResult;
+using ICEDEM::Vec2;
+
+static const char HISTORY_ID[] = "ICEDEM_BEAM_HISTORY";
+
+/* ---------------------------------------------------------------------- */
+
+BondIcedemBeam::BondIcedemBeam(LAMMPS *lmp) :
+    Bond(lmp), ks(nullptr), kb(nullptr), smu(nullptr), bmu(nullptr), ecrit(nullptr),
+    coeffs(nullptr), lmax_type(nullptr), damped(false), history(nullptr)
+{
+  partial_flag = 1;
+  writedata = 1;
+  single_extra = 4;    // l0, strain, theta1, theta2 (theta1 at the lower atom ID)
+  svector = new double[single_extra];
+}
+
+/* ---------------------------------------------------------------------- */
+
+BondIcedemBeam::~BondIcedemBeam()
+{
+  delete[] svector;
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(ks);
+    memory->destroy(kb);
+    memory->destroy(smu);
+    memory->destroy(bmu);
+    memory->destroy(ecrit);
+    memory->destroy(lmax_type);
+    delete[] coeffs;
+  }
+  if (modify && modify->get_fix_by_id(HISTORY_ID)) modify->delete_fix(HISTORY_ID);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondIcedemBeam::allocate()
+{
+  allocated = 1;
+  const int np1 = atom->nbondtypes + 1;
+  memory->create(setflag, np1, "bond:setflag");
+  memory->create(ks, np1, "bond:ks");
+  memory->create(kb, np1, "bond:kb");
+  memory->create(smu, np1, "bond:smu");
+  memory->create(bmu, np1, "bond:bmu");
+  memory->create(ecrit, np1, "bond:ecrit");
+  memory->create(lmax_type, np1, "bond:lmax_type");
+  coeffs = new ICEDEM::BeamCoeff[np1];
+  for (int i = 0; i < np1; i++) {
+    setflag[i] = 0;
+    ks[i] = kb[i] = smu[i] = bmu[i] = ecrit[i] = lmax_type[i] = 0.0;
+    coeffs[i] = {0.0, 0.0, 0.0, 0.0};
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondIcedemBeam::settings(int narg, char **arg)
+{
+  if (narg > 0)
+    error->all(FLERR, "Unknown bond_style icedem/beam keyword: {}", arg[0]);
+}
+
+/* ----------------------------------------------------------------------
+   bond_coeff T ks kb s_mu b_mu E_c
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::coeff(int narg, char **arg)
+{
+  if (narg != 6)
+    error->all(FLERR,
+               "bond_coeff for icedem/beam needs 6 values: type ks kb s_mu b_mu E_c (got {})",
+               narg);
+  if (!allocated) allocate();
+
+  int ilo, ihi;
+  utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
+  const double ks_one = utils::numeric(FLERR, arg[1], false, lmp);
+  const double kb_one = utils::numeric(FLERR, arg[2], false, lmp);
+  const double smu_one = utils::numeric(FLERR, arg[3], false, lmp);
+  const double bmu_one = utils::numeric(FLERR, arg[4], false, lmp);
+  const double ec_one = utils::numeric(FLERR, arg[5], false, lmp);
+
+  if (!(ks_one > 0.0)) error->all(FLERR, "bond_coeff icedem/beam: ks must be > 0 (got {})", ks_one);
+  if (!(kb_one >= 0.0)) error->all(FLERR, "bond_coeff icedem/beam: kb must be >= 0 (got {})", kb_one);
+  if (!(smu_one >= 0.0))
+    error->all(FLERR, "bond_coeff icedem/beam: axial damping s_mu must be >= 0 (got {})", smu_one);
+  if (!(bmu_one >= 0.0))
+    error->all(FLERR, "bond_coeff icedem/beam: bending damping b_mu must be >= 0 (got {})",
+               bmu_one);
+  if (!(ec_one > 0.0))
+    error->all(FLERR, "bond_coeff icedem/beam: energy threshold E_c must be > 0 (got {})", ec_one);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    ks[i] = ks_one;
+    kb[i] = kb_one;
+    smu[i] = smu_one;
+    bmu[i] = bmu_one;
+    ecrit[i] = ec_one;
+    coeffs[i] = {ks_one, kb_one, smu_one, bmu_one};
+    setflag[i] = 1;
+    count++;
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for bond coefficients");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondIcedemBeam::init_style()
+{
+  if (domain->dimension != 2)
+    error->all(FLERR, "bond_style icedem/beam requires a 2d simulation (dimension 2)");
+  if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "bond_style icedem/beam requires atom attributes radius, omega and torque "
+               "(use atom_style bpm/sphere)");
+  if (!atom->quat_flag)
+    error->all(FLERR,
+               "bond_style icedem/beam requires atom attribute quat to track disc rotations "
+               "(use atom_style bpm/sphere)");
+  if (force->bond != this)
+    error->all(FLERR, "bond_style icedem/beam cannot be used as a sub-style of bond_style hybrid");
+  if (force->newton_bond)
+    error->all(FLERR, "bond_style icedem/beam requires newton_bond off (use: newton on off)");
+  const double *lj = force->special_lj, *cl = force->special_coul;
+  if (lj[1] != 0.0 || lj[2] != 1.0 || lj[3] != 1.0 || cl[1] != 1.0 || cl[2] != 1.0 ||
+      cl[3] != 1.0)
+    error->all(FLERR,
+               "bond_style icedem/beam requires special_bonds lj 0 1 1 coul 1 1 1 "
+               "(now lj {} {} {} coul {} {} {})",
+               lj[1], lj[2], lj[3], cl[1], cl[2], cl[3]);
+  if (!comm->ghost_velocity)
+    error->all(FLERR,
+               "bond_style icedem/beam requires ghost velocities and spins (use comm_modify vel "
+               "yes)");
+
+  damped = false;
+  for (int t = 1; t <= atom->nbondtypes; t++)
+    if (smu[t] > 0.0 || bmu[t] > 0.0) damped = true;
+
+  history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
+  if (!history)
+    history = dynamic_cast<FixIcedemBeamHistory *>(
+        modify->add_fix(fmt::format("{} all {}", HISTORY_ID, HISTORY_ID)));
+  if (!history) error->all(FLERR, "bond_style icedem/beam could not create its history fix");
+
+  // longest reference length per type, cached for Comm::get_comm_cutoff()
+  const int ntypes = atom->nbondtypes;
+  std::vector<double> lmax(ntypes + 1, 0.0), all(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < atom->num_bond[i]; m++) {
+      const int t = atom->bond_type[i][m];
+      if (t > 0 && t <= ntypes) lmax[t] = MAX(lmax[t], history->ref(i, m)[ICEDEM::REF_L0]);
+    }
+  MPI_Allreduce(lmax.data(), all.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+  for (int t = 0; t <= ntypes; t++) lmax_type[t] = all[t];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondIcedemBeam::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (evflag) {
+    if (damped) eval<1, true>();
+    else eval<1, false>();
+  } else {
+    if (damped) eval<0, true>();
+    else eval<0, false>();
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  double **quat = atom->quat;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  const int *bslot = history->bslot;
+  BeamResult r;
+
+  for (int n = 0; n < nbondlist; n++) {
+    const int type = bondlist[n][2];
+    if (type <= 0) continue;
+    const int i1 = bondlist[n][0];
+    const int i2 = bondlist[n][1];
+    int a = i1, b = i2;
+    if (tag[a] > tag[b]) std::swap(a, b);
+
+    double *ref = history->ref(i1, bslot[n]);
+    if (ref[ICEDEM::REF_L0] == 0.0) set_reference(n, i1, i2, a, b, ref);
+
+    const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
+    const Vec2 dv(v[b][0] - v[a][0], v[b][1] - v[a][1]);
+    const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
+    const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
+    ICEDEM::beam_force<DAMP>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2], r);
+
+    if (a < nlocal) {
+      f[a][0] += r.fa.x();
+      f[a][1] += r.fa.y();
+      torque[a][2] += r.ta;
+    }
+    if (b < nlocal) {
+      f[b][0] -= r.fa.x();
+      f[b][1] -= r.fa.y();
+      torque[b][2] += r.tb;
+    }
+    if (EVFLAG) tally(a, b, nlocal, r.energy, r.fa, d);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   first sight of a beam: make it stress-free in the current configuration
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *ref)
+{
+  double **x = atom->x;
+  double **quat = atom->quat;
+  const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
+  const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
+  const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
+  if (!ICEDEM::beam_reference(d, za, zb, ref))
+    error->one(FLERR, "bond_style icedem/beam: beam between atoms {} and {} has zero length",
+               atom->tag[a], atom->tag[b]);
+  history->share_reference(i1, history->bslot[n], i2);
+}
+
+/* ----------------------------------------------------------------------
+   energy and virial; with newton_bond off each owned atom gets half.
+   The lateral force makes r x f asymmetric: the xy entry is symmetrised.
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::tally(int a, int b, int nlocal, double ebond, const Vec2 &fa, const Vec2 &d)
+{
+  const double wa = (a < nlocal) ? 0.5 : 0.0;
+  const double wb = (b < nlocal) ? 0.5 : 0.0;
+  if (eflag_either) {
+    if (eflag_global) energy += (wa + wb) * ebond;
+    if (eflag_atom) {
+      if (a < nlocal) eatom[a] += 0.5 * ebond;
+      if (b < nlocal) eatom[b] += 0.5 * ebond;
+    }
+  }
+  if (vflag_either) {
+    // del = x_a - x_b = -d, force on a = fa
+    double vv[6];
+    vv[0] = -d.x() * fa.x();
+    vv[1] = -d.y() * fa.y();
+    vv[2] = 0.0;
+    vv[3] = -0.5 * (d.x() * fa.y() + d.y() * fa.x());
+    vv[4] = 0.0;
+    vv[5] = 0.0;
+    if (vflag_global)
+      for (int k = 0; k < 6; k++) virial[k] += (wa + wb) * vv[k];
+    if (vflag_atom) {
+      for (int k = 0; k < 6; k++) {
+        if (a < nlocal) vatom[a][k] += 0.5 * vv[k];
+        if (b < nlocal) vatom[b][k] += 0.5 * vv[k];
+      }
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double BondIcedemBeam::equilibrium_distance(int i)
+{
+  return (lmax_type && i >= 0 && i <= atom->nbondtypes) ? lmax_type[i] : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondIcedemBeam::write_restart(FILE *fp)
+{
+  const int n = atom->nbondtypes + 1;
+  fwrite(&ks[1], sizeof(double), n - 1, fp);
+  fwrite(&kb[1], sizeof(double), n - 1, fp);
+  fwrite(&smu[1], sizeof(double), n - 1, fp);
+  fwrite(&bmu[1], sizeof(double), n - 1, fp);
+  fwrite(&ecrit[1], sizeof(double), n - 1, fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondIcedemBeam::read_restart(FILE *fp)
+{
+  allocate();
+  const int n = atom->nbondtypes;
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &ks[1], sizeof(double), n, fp, nullptr, error);
+    utils::sfread(FLERR, &kb[1], sizeof(double), n, fp, nullptr, error);
+    utils::sfread(FLERR, &smu[1], sizeof(double), n, fp, nullptr, error);
+    utils::sfread(FLERR, &bmu[1], sizeof(double), n, fp, nullptr, error);
+    utils::sfread(FLERR, &ecrit[1], sizeof(double), n, fp, nullptr, error);
+  }
+  MPI_Bcast(&ks[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&kb[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&smu[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&bmu[1], n, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&ecrit[1], n, MPI_DOUBLE, 0, world);
+  for (int i = 1; i <= n; i++) {
+    coeffs[i] = {ks[i], kb[i], smu[i], bmu[i]};
+    setflag[i] = 1;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondIcedemBeam::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->nbondtypes; i++)
+    utils::print(fp, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i, ks[i], kb[i], smu[i],
+                 bmu[i], ecrit[i]);
+}
+
+/* ----------------------------------------------------------------------
+   elastic energy of one beam for compute bond/local; fforce is the axial
+   force divided by the distance (LAMMPS convention).  svector holds
+   l0, strain, theta at the lower atom ID, theta at the higher atom ID.
+------------------------------------------------------------------------- */
+
+double BondIcedemBeam::single(int type, double /*rsq*/, int i, int j, double &fforce)
+{
+  fforce = 0.0;
+  for (int k = 0; k < single_extra; k++) svector[k] = 0.0;
+  if (!history) return 0.0;
+
+  const tagint *tag = atom->tag;
+  int owner = i, slot = (i < atom->nlocal) ? history->find_slot(i, tag[j]) : -1;
+  if (slot < 0 && j < atom->nlocal) {
+    owner = j;
+    slot = history->find_slot(j, tag[i]);
+  }
+  if (slot < 0) return 0.0;
+  const double *ref = history->ref(owner, slot);
+  if (ref[ICEDEM::REF_L0] == 0.0) return 0.0;    // not yet evaluated
+
+  int a = i, b = j;
+  if (tag[a] > tag[b]) std::swap(a, b);
+  double **x = atom->x, **quat = atom->quat;
+  double dx = x[b][0] - x[a][0], dy = x[b][1] - x[a][1], dz = 0.0;
+  domain->minimum_image(FLERR, dx, dy, dz);
+  const Vec2 d(dx, dy), dv(0.0, 0.0);
+  const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
+  const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
+  BeamResult r;
+  ICEDEM::beam_force<false>(coeffs[type], ref, d, dv, za, zb, 0.0, 0.0, r);
+
+  const double l = d.norm();
+  fforce = -(ks[type] * r.eps / ref[ICEDEM::REF_L0]) / l;
+  svector[0] = ref[ICEDEM::REF_L0];
+  svector[1] = r.eps;
+  svector[2] = r.tha;
+  svector[3] = r.thb;
+  return r.energy;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void *BondIcedemBeam::extract(const char *str, int &dim)
+{
+  dim = 1;
+  if (strcmp(str, "ks") == 0) return (void *) ks;
+  if (strcmp(str, "kb") == 0) return (void *) kb;
+  if (strcmp(str, "s_mu") == 0) return (void *) smu;
+  if (strcmp(str, "b_mu") == 0) return (void *) bmu;
+  if (strcmp(str, "E_c") == 0) return (void *) ecrit;
+  return nullptr;
+}

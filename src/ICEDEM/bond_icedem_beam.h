@@ -1,0 +1,54 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+------------------------------------------------------------------------- */
+
+#ifdef BOND_CLASS
+// clang-format off
+BondStyle(icedem/beam,BondIcedemBeam);
+// clang-format on
+#else
+
+#ifndef LMP_BOND_ICEDEM_BEAM_H
+#define LMP_BOND_ICEDEM_BEAM_H
+
+#include "bond.h"
+#include "icedem_kernel.h"
+
+namespace LAMMPS_NS {
+
+class FixIcedemBeamHistory;
+
+class BondIcedemBeam : public Bond {
+ public:
+  BondIcedemBeam(class LAMMPS *);
+  ~BondIcedemBeam() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double equilibrium_distance(int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_data(FILE *) override;
+  double single(int, double, int, int, double &) override;
+  void *extract(const char *, int &) override;
+
+ protected:
+  double *ks, *kb, *smu, *bmu, *ecrit;
+  ICEDEM::BeamCoeff *coeffs;    // per type, packed for the force loop
+  double *lmax_type;            // longest reference length per type (for comm)
+  bool damped;                  // any type with damping > 0
+  FixIcedemBeamHistory *history;
+
+  void allocate();
+  template <int EVFLAG, bool DAMP> void eval();
+  void set_reference(int n, int i1, int i2, int a, int b, double *ref);
+  void tally(int a, int b, int nlocal, double ebond, const ICEDEM::Vec2 &fa,
+             const ICEDEM::Vec2 &d);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

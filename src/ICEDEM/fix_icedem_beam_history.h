@@ -1,0 +1,75 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(ICEDEM_BEAM_HISTORY,FixIcedemBeamHistory);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_ICEDEM_BEAM_HISTORY_H
+#define LMP_FIX_ICEDEM_BEAM_HISTORY_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+// Internal fix created by bond_style icedem/beam.  It stores the reference
+// state of every beam per atom and per bond slot (same order as
+// atom->bond_atom), so it migrates with the atoms, survives sorting and
+// write_restart/read_restart, and maps each entry of neighbor->bondlist to
+// its slot after every neighbour build.
+//
+// Per slot it stores NHIST values: the partner's atom ID (to detect slots
+// that other commands such as delete_bonds or create_bonds have reshuffled),
+// then the kernel's reference state (icedem_kernel.h, REF_SIZE values).
+// A slot with l0 = 0 is "not yet seen": the bond style sets it stress-free.
+
+class FixIcedemBeamHistory : public Fix {
+ public:
+  static constexpr int NHIST = 6;    // partner tag + ICEDEM::REF_SIZE
+  static constexpr int HTAG = 0;     // offset of the partner tag in a slot
+  static constexpr int HREF = 1;     // offset of the reference state
+
+  FixIcedemBeamHistory(class LAMMPS *, int, char **);
+  ~FixIcedemBeamHistory() override;
+  int setmask() override;
+  void init() override;
+  void setup_post_neighbor() override;
+  void post_neighbor() override;
+  void min_post_neighbor() override { post_neighbor(); }
+  void setup_pre_neighbor() override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  // reference state of the bond in slot m of atom i
+  double *ref(int i, int m) { return &hist[i][m * NHIST + HREF]; }
+  // slot of atom i that holds the bond to partner tag, or -1
+  int find_slot(int i, tagint partner) const;
+  // copy a freshly set reference of owner's slot to the partner atom's slot
+  void share_reference(int owner, int m, int partner);
+
+  double **hist;    // per atom: nslot * NHIST values
+  int *bslot;       // per bondlist entry: slot index in the owning atom
+  int nslot;        // slots per atom = atom->bond_per_atom at creation
+
+ private:
+  int maxbondlist;
+  void align_slots(int i);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

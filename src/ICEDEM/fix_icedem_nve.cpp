@@ -1,0 +1,230 @@
+/* ----------------------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+
+   fix icedem/nve: disc integrator of Riikila et al. (2015), Eqs. 5-6.
+   Symplectic Euler (default): with the forces of the previous step
+     v += dt F/m, x += dt v, omega += dt tau/I, phi += dt omega
+   all in initial_integrate(); or velocity Verlet (scheme verlet).
+   I = m r^2 / 2 (disc).  phi is the absolute rotation angle; for atom
+   styles with quat (bpm/sphere) quat = (cos phi/2, 0, 0, sin phi/2).
+------------------------------------------------------------------------- */
+
+#include "fix_icedem_nve.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "memory.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+/* ---------------------------------------------------------------------- */
+
+FixIcedemNVE::FixIcedemNVE(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), scheme(EULER), dt(0.0), phi(nullptr)
+{
+  int iarg = 3;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "scheme") == 0) {
+      if (iarg + 1 >= narg) error->all(FLERR, "fix icedem/nve: keyword scheme needs a value");
+      if (strcmp(arg[iarg + 1], "euler") == 0) scheme = EULER;
+      else if (strcmp(arg[iarg + 1], "verlet") == 0) scheme = VERLET;
+      else
+        error->all(FLERR, "fix icedem/nve: unknown scheme {} (use euler or verlet)",
+                   arg[iarg + 1]);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "fix icedem/nve: unknown keyword {}", arg[iarg]);
+    }
+  }
+
+  if (domain->dimension != 2) error->all(FLERR, "fix icedem/nve requires a 2d simulation (dimension 2)");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "fix icedem/nve requires atom attributes radius, rmass, omega and torque "
+               "(use atom_style bpm/sphere or sphere)");
+
+  time_integrate = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  peratom_flag = 1;
+  size_peratom_cols = 0;
+  peratom_freq = 1;
+  maxexchange = 1;
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixIcedemNVE::~FixIcedemNVE()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(phi);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixIcedemNVE::setmask()
+{
+  int mask = INITIAL_INTEGRATE;
+  if (scheme == VERLET) mask |= FINAL_INTEGRATE;
+  return mask;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemNVE::init()
+{
+  dt = update->dt;
+}
+
+void FixIcedemNVE::reset_dt()
+{
+  dt = update->dt;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemNVE::setup(int /*vflag*/)
+{
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  int bad = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && !(radius[i] > 0.0 && rmass[i] > 0.0)) bad = 1;
+  int anybad = 0;
+  MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
+  if (anybad)
+    error->all(FLERR,
+               "fix icedem/nve: every disc needs radius > 0 and mass > 0 (set them with "
+               "set ... diameter and set ... density/disc)");
+  if (atom->quat_flag)
+    for (int i = 0; i < atom->nlocal; i++)
+      if (mask[i] & groupbit) set_quat(i);
+}
+
+/* ---------------------------------------------------------------------- */
+
+inline void FixIcedemNVE::set_quat(int i)
+{
+  double *q = atom->quat[i];
+  const double h = 0.5 * phi[i];
+  q[0] = cos(h);
+  q[1] = 0.0;
+  q[2] = 0.0;
+  q[3] = sin(h);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemNVE::initial_integrate(int /*vflag*/)
+{
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  double **omega = atom->omega, **torque = atom->torque;
+  const double *rmass = atom->rmass, *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const bool quat = atom->quat_flag;
+  // Euler: full kick then drift; Verlet: half kick then drift
+  const double dtk = (scheme == EULER) ? dt : 0.5 * dt;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double dtm = dtk / rmass[i];
+    const double dti = dtk / (0.5 * rmass[i] * radius[i] * radius[i]);
+    v[i][0] += dtm * f[i][0];
+    v[i][1] += dtm * f[i][1];
+    x[i][0] += dt * v[i][0];
+    x[i][1] += dt * v[i][1];
+    omega[i][2] += dti * torque[i][2];
+    phi[i] += dt * omega[i][2];
+    if (quat) set_quat(i);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemNVE::final_integrate()
+{
+  if (scheme != VERLET) return;
+  double **v = atom->v, **f = atom->f;
+  double **omega = atom->omega, **torque = atom->torque;
+  const double *rmass = atom->rmass, *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double dth = 0.5 * dt;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double dtm = dth / rmass[i];
+    v[i][0] += dtm * f[i][0];
+    v[i][1] += dtm * f[i][1];
+    omega[i][2] += dth * torque[i][2] / (0.5 * rmass[i] * radius[i] * radius[i]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemNVE::grow_arrays(int nmax)
+{
+  memory->grow(phi, nmax, "icedem/nve:phi");
+  vector_atom = phi;
+}
+
+void FixIcedemNVE::copy_arrays(int i, int j, int /*delflag*/)
+{
+  phi[j] = phi[i];
+}
+
+// a new disc starts at the rotation its quaternion holds (0 without quat)
+void FixIcedemNVE::set_arrays(int i)
+{
+  if (atom->quat_flag) {
+    const double *q = atom->quat[i];
+    phi[i] = 2.0 * atan2(q[3], q[0]);
+  } else {
+    phi[i] = 0.0;
+  }
+}
+
+int FixIcedemNVE::pack_exchange(int i, double *buf)
+{
+  buf[0] = phi[i];
+  return 1;
+}
+
+int FixIcedemNVE::unpack_exchange(int nlocal, double *buf)
+{
+  phi[nlocal] = buf[0];
+  return 1;
+}
+
+int FixIcedemNVE::pack_restart(int i, double *buf)
+{
+  buf[0] = 2;
+  buf[1] = phi[i];
+  return 2;
+}
+
+void FixIcedemNVE::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  phi[nlocal] = extra[nlocal][m + 1];
+}
+
+double FixIcedemNVE::memory_usage()
+{
+  return (double) atom->nmax * sizeof(double);
+}

@@ -1,0 +1,154 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+
+   The beam and contact force laws of the model (shared/MODEL.md §2, §4),
+   free of any LAMMPS type, so that the bond, pair and wall styles share one
+   implementation and the C++ unit tests can check it on its own.
+
+   Conventions
+   - A beam joins disc a (lower atom ID) and disc b (higher atom ID);
+     d = x_b - x_a, dv = v_b - v_a.  Evaluating in this order makes every
+     rank that holds a copy of the beam do bit-identical arithmetic.
+   - Disc rotations are unit complex numbers z = (cos phi, sin phi), so end
+     rotations need one atan2 per end and no angle wrapping (fmod).
+   - The returned force is the force on disc a; disc b gets its negative.
+------------------------------------------------------------------------- */
+
+#ifndef ICEDEM_KERNEL_H
+#define ICEDEM_KERNEL_H
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace ICEDEM {
+
+using Vec2 = Eigen::Matrix<double, 2, 1, Eigen::DontAlign>;
+
+// ---- unit complex numbers as rotations -----------------------------------
+
+inline Vec2 cmul(const Vec2 &p, const Vec2 &q)
+{
+  return Vec2(p.x() * q.x() - p.y() * q.y(), p.x() * q.y() + p.y() * q.x());
+}
+inline Vec2 cconj(const Vec2 &p) { return Vec2(p.x(), -p.y()); }
+
+// rotation about z stored as quaternion (qw, 0, 0, qz) = (cos phi/2, 0, 0, sin phi/2)
+inline Vec2 rot_from_quat(double qw, double qz) { return Vec2(qw * qw - qz * qz, 2.0 * qw * qz); }
+inline Vec2 rot_from_angle(double phi) { return Vec2(std::cos(phi), std::sin(phi)); }
+
+// ---- beam (Eqs. 1-4) -------------------------------------------------------
+
+struct BeamCoeff {
+  double ks;     // axial stiffness (energy)
+  double kb;     // bending stiffness (energy)
+  double smu;    // axial damping
+  double bmu;    // bending damping
+};
+
+// Reference state of one beam, fixed when it is created.  It is stored as the
+// per-beam history in this layout: l0, then e^{-i beta_a} and e^{-i beta_b}.
+enum BeamRefIndex { REF_L0 = 0, REF_UA_C, REF_UA_S, REF_UB_C, REF_UB_S, REF_SIZE };
+
+struct BeamResult {
+  Vec2 fa;          // force on disc a (disc b: -fa)
+  double ta, tb;    // torques (z) on discs a and b
+  double energy;    // elastic energy, Eq. 1
+  double eps;       // axial strain
+  double tha, thb;  // end rotations theta_a, theta_b in (-pi, pi]
+};
+
+// Stress-free reference for the current configuration: l0 = |d|, theta = 0.
+// Returns false for a beam of zero length (no direction, no reference).
+inline bool beam_reference(const Vec2 &d, const Vec2 &za, const Vec2 &zb, double *ref)
+{
+  const double l = d.norm();
+  if (!(l > 0.0)) return false;
+  const Vec2 r = d / l;    // e^{i alpha}
+  // theta_k = phi_k - alpha - beta_k = 0  =>  e^{-i beta_k} = e^{-i phi_k} e^{i alpha}
+  const Vec2 ua = cmul(cconj(za), r);
+  const Vec2 ub = cmul(cconj(zb), r);
+  ref[REF_L0] = l;
+  ref[REF_UA_C] = ua.x();
+  ref[REF_UA_S] = ua.y();
+  ref[REF_UB_C] = ub.x();
+  ref[REF_UB_S] = ub.y();
+  return true;
+}
+
+// end rotation theta = arg(z e^{-i alpha} e^{-i beta}) in (-pi, pi]
+inline double end_rotation(const Vec2 &z, const Vec2 &rconj, double uc, double us)
+{
+  const Vec2 p = cmul(z, rconj);
+  return std::atan2(p.x() * us + p.y() * uc, p.x() * uc - p.y() * us);
+}
+
+// Forces, torques and energy of one beam.  DAMP = false skips the damping
+// terms entirely (a scene without damping pays nothing for them).
+//   f_a = (ks eps / l0 + smu ldot) r - ((kb (th_a + th_b) + bmu (thd_a + thd_b)) / l) s
+//   t_k = -kb th_k - bmu thd_k,   thd_k = omega_k - alphadot
+template <bool DAMP>
+inline void beam_force(const BeamCoeff &c, const double *ref, const Vec2 &d, const Vec2 &dv,
+                       const Vec2 &za, const Vec2 &zb, double wa, double wb, BeamResult &out)
+{
+  const double rsq = d.squaredNorm();
+  const double l = std::sqrt(rsq);
+  const double inv_l = 1.0 / l;
+  const Vec2 r = d * inv_l;
+  const Vec2 s(-r.y(), r.x());
+  const Vec2 rconj(r.x(), -r.y());
+  const double l0 = ref[REF_L0];
+
+  const double eps = (l - l0) / l0;
+  const double tha = end_rotation(za, rconj, ref[REF_UA_C], ref[REF_UA_S]);
+  const double thb = end_rotation(zb, rconj, ref[REF_UB_C], ref[REF_UB_S]);
+
+  double fr = c.ks * eps / l0;
+  double ft = c.kb * (tha + thb);
+  double ta = -c.kb * tha;
+  double tb = -c.kb * thb;
+  if (DAMP) {
+    const double ldot = r.dot(dv);
+    const double adot = (d.x() * dv.y() - d.y() * dv.x()) / rsq;
+    const double tda = wa - adot;
+    const double tdb = wb - adot;
+    fr += c.smu * ldot;
+    ft += c.bmu * (tda + tdb);
+    ta -= c.bmu * tda;
+    tb -= c.bmu * tdb;
+  }
+  out.fa = fr * r - (ft * inv_l) * s;
+  out.ta = ta;
+  out.tb = tb;
+  out.eps = eps;
+  out.tha = tha;
+  out.thb = thb;
+  out.energy = 0.5 * c.ks * eps * eps + 0.5 * c.kb * (tha * tha + thb * thb);
+}
+
+// ---- contact (MODEL.md §4): the repulsive part of the beam law ------------
+
+struct ContactCoeff {
+  double ks;     // same axial stiffness as the beam
+  double gamma;  // normal damping, like Eq. 3
+};
+
+// Overlap force between discs of summed radius R (l0 = R).  Returns false if
+// they do not touch.  fa is the force on disc a; energy = 1/2 ks eps^2.
+inline bool contact_force(const ContactCoeff &c, double R, const Vec2 &d, const Vec2 &dv, Vec2 &fa,
+                          double &energy)
+{
+  const double rsq = d.squaredNorm();
+  if (rsq >= R * R || !(rsq > 0.0)) return false;
+  const double l = std::sqrt(rsq);
+  const Vec2 r = d / l;
+  const double eps = (l - R) / R;
+  const double fr = c.ks * eps / R + c.gamma * r.dot(dv);
+  fa = fr * r;
+  energy = 0.5 * c.ks * eps * eps;
+  return true;
+}
+
+}    // namespace ICEDEM
+
+#endif
