@@ -87,6 +87,24 @@ int FixIcedemNVE::setmask()
 void FixIcedemNVE::init()
 {
   dt = update->dt;
+
+  // a quaternion edited between runs (set ... quat, read_data) wins over the
+  // stored angle; keep phi unwrapped by taking the nearest equivalent angle
+  if (!atom->quat_flag) return;
+  double **quat = atom->quat;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double *q = quat[i];
+    const double zc = q[0] * q[0] - q[3] * q[3], zs = 2.0 * q[0] * q[3];
+    const double c = cos(phi[i]), s = sin(phi[i]);
+    if (fabs(zc - c) + fabs(zs - s) > 1.0e-12) {
+      // rotation angle from phi to the quaternion's rotation, in (-pi, pi]
+      const double delta = atan2(zs * c - zc * s, zc * c + zs * s);
+      phi[i] += delta;
+    }
+    set_quat(i);
+  }
 }
 
 void FixIcedemNVE::reset_dt()
@@ -109,9 +127,6 @@ void FixIcedemNVE::setup(int /*vflag*/)
     error->all(FLERR,
                "fix icedem/nve: every disc needs radius > 0 and mass > 0 (set them with "
                "set ... diameter and set ... density/disc)");
-  if (atom->quat_flag)
-    for (int i = 0; i < atom->nlocal; i++)
-      if (mask[i] & groupbit) set_quat(i);
 }
 
 /* ---------------------------------------------------------------------- */

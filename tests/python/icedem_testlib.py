@@ -1,0 +1,155 @@
+"""Shared helpers of the ICEDEM test suite.
+
+- write_data(): a bpm/sphere data file from numpy arrays (discs + beams)
+- deck_header(): the settings every ICEDEM deck needs (2d, newton on off, ...)
+- run_lmp(): run a deck with the lmp of this environment on N MPI ranks
+- thermo(): parse thermo blocks of a LAMMPS log into numpy arrays
+- in-process LAMMPS: icedem.runtime.lammps()
+"""
+
+import os
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from icedem.runtime import lammps, lmp_command, mpirun_command  # noqa: F401
+
+
+def write_data(path, x, radius, bonds=(), box=None, types=None, extra_bonds=4,
+               extra_special=8, vel=None, quat_angle=None, bond_types=None, nbondtypes=1,
+               density=1.0):
+    """Write a bpm/sphere data file.
+
+    x: (N, 2) positions; radius: (N,); bonds: iterable of (i, j) 1-based atom IDs.
+    box: (xlo, xhi, ylo, yhi); default: 10 radii of margin around the discs.
+    vel: optional (N, 3) columns vx vy wz (omega z).  quat_angle: optional (N,)
+    disc rotation angles phi (quat = cos phi/2, 0, 0, sin phi/2).
+    The density column is the sphere density LAMMPS uses; set the disc mass in
+    the deck with `set group all density/disc RHO`.
+    """
+    x = np.asarray(x, float)
+    radius = np.asarray(radius, float)
+    n = len(x)
+    bonds = list(bonds)
+    if box is None:
+        m = 10 * radius.max()
+        box = (x[:, 0].min() - m, x[:, 0].max() + m, x[:, 1].min() - m, x[:, 1].max() + m)
+    box = [float(b) for b in box]
+    if types is None:
+        types = np.ones(n, int)
+    lines = ["ICEDEM test data", "", f"{n} atoms", f"{len(bonds)} bonds",
+             f"{int(np.max(types))} atom types", f"{nbondtypes} bond types",
+             f"{extra_bonds} extra bond per atom", f"{extra_special} extra special per atom", "",
+             f"{box[0]!r} {box[1]!r} xlo xhi", f"{box[2]!r} {box[3]!r} ylo yhi",
+             "-0.5 0.5 zlo zhi", "", "Atoms # bpm/sphere", ""]
+    for k in range(n):
+        lines.append(f"{k + 1} 1 {int(types[k])} {float(2 * radius[k])!r} {float(density)!r} "
+                     f"{float(x[k, 0])!r} {float(x[k, 1])!r} 0.0")
+    if vel is not None:
+        vel = np.asarray(vel, float)
+        lines += ["", "Velocities", ""]
+        for k in range(n):
+            lines.append(f"{k + 1} {float(vel[k, 0])!r} {float(vel[k, 1])!r} 0.0 0.0 0.0 "
+                         f"{float(vel[k, 2])!r}")
+    if bonds:
+        lines += ["", "Bonds", ""]
+        for b, (i, j) in enumerate(bonds):
+            t = 1 if bond_types is None else bond_types[b]
+            lines.append(f"{b + 1} {t} {i} {j}")
+    Path(path).write_text("\n".join(lines) + "\n")
+    return path
+
+
+def deck_header(boundary="p p p", cutoff=None, units="si"):
+    """Standard settings of an ICEDEM deck (before read_data)."""
+    cut = f" cutoff {cutoff}" if cutoff else ""
+    return f"""dimension 2
+units {units}
+atom_style bpm/sphere
+boundary {boundary}
+newton on off
+comm_modify vel yes{cut}
+special_bonds lj 0 1 1 coul 1 1 1
+"""
+
+
+def set_quat_angles(phi):
+    """LAMMPS commands that set disc rotations phi (radians) by atom ID."""
+    out = []
+    for k, p in enumerate(np.asarray(phi, float)):
+        out.append(f"set atom {k + 1} quat 0 0 1 {float(np.degrees(p))!r}")
+    return "\n".join(out) + "\n"
+
+
+def run_lmp(deck, workdir, nprocs=1, check=True, name="in.test", timeout=600):
+    """Run a deck (text) in workdir with lmp on nprocs ranks; return (rc, output)."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / name).write_text(deck)
+    cmd = [lmp_command(), "-in", name, "-nocite"]
+    if nprocs > 1:
+        cmd = [mpirun_command(), "-np", str(nprocs)] + cmd
+    env = dict(os.environ)
+    env.pop("OMP_NUM_THREADS", None)
+    env["OMP_NUM_THREADS"] = "1"
+    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
+                       env=env)
+    out = p.stdout + p.stderr
+    if check and p.returncode != 0:
+        raise RuntimeError(f"lmp failed (rc={p.returncode}):\n{out[-4000:]}")
+    return p.returncode, out
+
+
+def lammps_error(output):
+    """The text of the first 'ERROR' line of a LAMMPS output, or None."""
+    m = re.search(r"^ERROR.*$", output, re.M)
+    return m.group(0) if m else None
+
+
+def thermo(output):
+    """Parse all thermo blocks: list of (column names, 2d array of strings->float)."""
+    blocks = []
+    lines = output.splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k].strip().startswith("Step "):
+            cols = lines[k].split()
+            rows = []
+            k += 1
+            while k < len(lines):
+                parts = lines[k].split()
+                if len(parts) != len(cols):
+                    break
+                try:
+                    rows.append([float(p) for p in parts])
+                except ValueError:
+                    break
+                k += 1
+            blocks.append((cols, np.array(rows)))
+        else:
+            k += 1
+    return blocks
+
+
+def thermo_lines(output):
+    """The raw thermo lines (strings) of all blocks, for digit-exact comparisons."""
+    out = []
+    lines = output.splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k].strip().startswith("Step "):
+            ncol = len(lines[k].split())
+            out.append(lines[k].strip())
+            k += 1
+            while k < len(lines) and len(lines[k].split()) == ncol:
+                try:
+                    [float(p) for p in lines[k].split()]
+                except ValueError:
+                    break
+                out.append(lines[k].strip())
+                k += 1
+        else:
+            k += 1
+    return out

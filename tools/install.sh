@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# ICEDEM: install everything into ./.venv (LAMMPS wheel with MPICH, the ICEDEM
+# plugin and Python tools), then run the main example on 2 MPI ranks.
+#   tools/install.sh              install + main example
+#   tools/install.sh --no-example install only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+PY=${PYTHON:-python3}
+
+if [ ! -x .venv/bin/python ]; then
+  "$PY" -m venv .venv
+fi
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q ".[test]"
+echo "ICEDEM installed: $(.venv/bin/icedem plugin)"
+
+if [ "${1:-}" != "--no-example" ]; then
+  cd examples/beam
+  "$ROOT/.venv/bin/mpirun" -np 2 "$ROOT/.venv/bin/lmp" -in in.beam -log log.local
+  echo "Main example done: examples/beam/log.local (reference: examples/beam/log.*.ref)"
+fi
