@@ -18,5 +18,5 @@ echo "ICEDEM installed: $(.venv/bin/icedem plugin)"
 if [ "${1:-}" != "--no-example" ]; then
   cd examples/beam
   "$ROOT/.venv/bin/mpirun" -np 2 "$ROOT/.venv/bin/lmp" -in in.beam -log log.local
-  echo "Main example done: examples/beam/log.local (reference: examples/beam/log.*.ref)"
+  echo "Main example done: examples/beam/log.local (reference log: examples/beam/log.14Dec26.beam.g++.2)"
 fi

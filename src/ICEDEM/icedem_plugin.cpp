@@ -12,6 +12,7 @@
 #include "bond_icedem_beam.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_nve.h"
+#include "pair_icedem_contact.h"
 
 #ifndef ICEDEM_LAMMPS_VERSION
 #define ICEDEM_LAMMPS_VERSION "22 Jul 2025"
@@ -43,7 +44,7 @@ typedef void (*lammpsplugin_regfunc)(lammpsplugin_t *, void *);
 }
 
 namespace {
-template <class T> void *bond_creator(void *lmp)
+template <class T> void *style_creator(void *lmp)
 {
   return (void *) new T((LAMMPS *) lmp);
 }
@@ -66,7 +67,13 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.style = "bond";
   plugin.name = "icedem/beam";
   plugin.info = "ICEDEM " ICEDEM_VERSION " 2D elastic beam with bending, damping";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &bond_creator<BondIcedemBeam>;
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &style_creator<BondIcedemBeam>;
+  (*reg)(&plugin, lmp);
+
+  plugin.style = "pair";
+  plugin.name = "icedem/contact";
+  plugin.info = "ICEDEM " ICEDEM_VERSION " disc contact: repulsive beam law with normal damping";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &style_creator<PairIcedemContact>;
   (*reg)(&plugin, lmp);
 
   plugin.style = "fix";
