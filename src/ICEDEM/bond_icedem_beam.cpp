@@ -163,9 +163,13 @@ void BondIcedemBeam::init_style()
                "bond_style icedem/beam requires ghost velocities and spins (use comm_modify vel "
                "yes)");
 
+  // refresh the kernel's copy: fix adapt edits ks/kb/s_mu/b_mu via extract()
+  // and then calls reinit() -> init() -> init_style()
   damped = false;
-  for (int t = 1; t <= atom->nbondtypes; t++)
+  for (int t = 1; t <= atom->nbondtypes; t++) {
+    coeffs[t] = {ks[t], kb[t], smu[t], bmu[t]};
     if (smu[t] > 0.0 || bmu[t] > 0.0) damped = true;
+  }
 
   history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
   if (!history)
