@@ -34,7 +34,8 @@ static const char HISTORY_ID[] = "ICEDEM_BEAM_HISTORY";
 
 BondIcedemBeam::BondIcedemBeam(LAMMPS *lmp) :
     Bond(lmp), ks(nullptr), kb(nullptr), smu(nullptr), bmu(nullptr), ecrit(nullptr),
-    coeffs(nullptr), lmax_type(nullptr), damped(false), history(nullptr)
+    coeffs(nullptr), lmax_type(nullptr), damped(false), criterion(BREAK_ENERGY),
+    threshold(nullptr), history(nullptr)
 {
   partial_flag = 1;
   writedata = 1;
@@ -55,6 +56,7 @@ BondIcedemBeam::~BondIcedemBeam()
     memory->destroy(bmu);
     memory->destroy(ecrit);
     memory->destroy(lmax_type);
+    memory->destroy(threshold);
     delete[] coeffs;
   }
   if (modify && modify->get_fix_by_id(HISTORY_ID)) modify->delete_fix(HISTORY_ID);
@@ -73,20 +75,38 @@ void BondIcedemBeam::allocate()
   memory->create(bmu, np1, "bond:bmu");
   memory->create(ecrit, np1, "bond:ecrit");
   memory->create(lmax_type, np1, "bond:lmax_type");
+  memory->create(threshold, np1, "bond:threshold");
   coeffs = new ICEDEM::BeamCoeff[np1];
   for (int i = 0; i < np1; i++) {
     setflag[i] = 0;
-    ks[i] = kb[i] = smu[i] = bmu[i] = ecrit[i] = lmax_type[i] = 0.0;
+    ks[i] = kb[i] = smu[i] = bmu[i] = ecrit[i] = lmax_type[i] = threshold[i] = 0.0;
     coeffs[i] = {0.0, 0.0, 0.0, 0.0};
   }
 }
 
 /* ---------------------------------------------------------------------- */
 
+// bond_style icedem/beam [break energy|strain|no]
+
 void BondIcedemBeam::settings(int narg, char **arg)
 {
-  if (narg > 0)
-    error->all(FLERR, "Unknown bond_style icedem/beam keyword: {}", arg[0]);
+  criterion = BREAK_ENERGY;
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "break") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "bond_style icedem/beam: keyword break needs energy, strain or no");
+      if (strcmp(arg[iarg + 1], "energy") == 0) criterion = BREAK_ENERGY;
+      else if (strcmp(arg[iarg + 1], "strain") == 0) criterion = BREAK_STRAIN;
+      else if (strcmp(arg[iarg + 1], "no") == 0) criterion = BREAK_NONE;
+      else
+        error->all(FLERR, "bond_style icedem/beam: break {} unknown (use energy, strain or no)",
+                   arg[iarg + 1]);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "Unknown bond_style icedem/beam keyword: {}", arg[iarg]);
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -117,7 +137,8 @@ void BondIcedemBeam::coeff(int narg, char **arg)
     error->all(FLERR, "bond_coeff icedem/beam: bending damping b_mu must be >= 0 (got {})",
                bmu_one);
   if (!(ec_one > 0.0))
-    error->all(FLERR, "bond_coeff icedem/beam: energy threshold E_c must be > 0 (got {})", ec_one);
+    error->all(FLERR, "bond_coeff icedem/beam: breaking threshold (E_c, or strain with break "
+                      "strain) must be > 0 (got {})", ec_one);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -169,6 +190,7 @@ void BondIcedemBeam::init_style()
   for (int t = 1; t <= atom->nbondtypes; t++) {
     coeffs[t] = {ks[t], kb[t], smu[t], bmu[t]};
     if (smu[t] > 0.0 || bmu[t] > 0.0) damped = true;
+    threshold[t] = (criterion == BREAK_NONE) ? INFINITY : ecrit[t];
   }
 
   history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
@@ -218,6 +240,9 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
   const int *bslot = history->bslot;
+  int **bond_type = atom->bond_type;
+  const double *thresh = threshold;
+  const bool strain = (criterion == BREAK_STRAIN);
   BeamResult r;
 
   for (int n = 0; n < nbondlist; n++) {
@@ -225,10 +250,12 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
     if (type <= 0) continue;
     const int i1 = bondlist[n][0];
     const int i2 = bondlist[n][1];
+    const int slot = bslot[n];
+    if (bond_type[i1][slot] <= 0) continue;    // broken earlier (periodic twin entry)
     int a = i1, b = i2;
     if (tag[a] > tag[b]) std::swap(a, b);
 
-    double *ref = history->ref(i1, bslot[n]);
+    double *ref = history->ref(i1, slot);
     if (ref[ICEDEM::REF_L0] == 0.0) set_reference(n, i1, i2, a, b, ref);
 
     const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
@@ -236,6 +263,12 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
     const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
     const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
     ICEDEM::beam_force<DAMP>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2], r);
+
+    // brittle breaking: a beam beyond its threshold breaks and exerts no force
+    if ((strain ? r.eps : r.energy) > thresh[type]) {
+      history->break_beam(n, a, b);
+      continue;
+    }
 
     if (a < nlocal) {
       f[a][0] += r.fa.x();

@@ -39,6 +39,9 @@ class BondIcedemBeam : public Bond {
   ICEDEM::BeamCoeff *coeffs;    // per type, packed for the force loop
   double *lmax_type;            // longest reference length per type (for comm)
   bool damped;                  // any type with damping > 0
+  enum Criterion { BREAK_NONE, BREAK_ENERGY, BREAK_STRAIN };
+  int criterion;                // what the 5th coefficient (threshold) limits
+  double *threshold;            // per type: energy or strain at which a beam breaks
   FixIcedemBeamHistory *history;
 
   void allocate();

@@ -11,6 +11,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
 
@@ -27,14 +28,20 @@ static_assert(FixIcedemBeamHistory::NHIST == 1 + ICEDEM::REF_SIZE, "history layo
 /* ---------------------------------------------------------------------- */
 
 FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), maxbondlist(0)
+    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), maxbondlist(0), nbroken_total(0),
+    nbroken_step(0), laststep(-1), nbroken_pending(0)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix ICEDEM_BEAM_HISTORY command (internal fix)");
   nslot = atom->bond_per_atom;
   if (nslot <= 0) error->all(FLERR, "bond_style icedem/beam needs bonds per atom > 0");
 
   restart_peratom = 1;
+  restart_global = 1;
   create_attribute = 1;
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extvector = 0;
   maxexchange = 1 + nslot * NHIST;
 
   grow_arrays(atom->nmax);
@@ -57,7 +64,7 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
 
 int FixIcedemBeamHistory::setmask()
 {
-  return PRE_NEIGHBOR | POST_NEIGHBOR | MIN_POST_NEIGHBOR;
+  return PRE_EXCHANGE | PRE_NEIGHBOR | POST_NEIGHBOR | MIN_POST_NEIGHBOR;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -273,4 +280,156 @@ int FixIcedemBeamHistory::maxsize_restart()
 double FixIcedemBeamHistory::memory_usage()
 {
   return (double) atom->nmax * nslot * NHIST * sizeof(double) + (double) maxbondlist * sizeof(int);
+}
+
+/* ----------------------------------------------------------------------
+   breaking.  The bond list entry and the owned atoms' slots get type 0 at
+   once (the force loop skips them); the slots are removed from the atoms'
+   arrays in the next pre_exchange, before the bond list is rebuilt, so the
+   slot indices of the current bond list stay valid until then.
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::break_beam(int n, int a, int b)
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  neighbor->bondlist[n][2] = 0;
+  if (update->ntimestep != laststep) {
+    laststep = update->ntimestep;
+    nbroken_step = 0;
+  }
+  if (a < nlocal) {
+    nbroken_total++;    // counted by the rank that owns the lower-ID atom
+    nbroken_step++;
+  }
+  const int ends[2] = {a, b};
+  for (int e = 0; e < 2; e++) {
+    const int i = ends[e];
+    if (i >= nlocal) continue;
+    const tagint partner = tag[ends[1 - e]];
+    for (int m = 0; m < atom->num_bond[i]; m++)
+      if (atom->bond_atom[i][m] == partner && atom->bond_type[i][m] > 0) {
+        atom->bond_type[i][m] = 0;
+        nbroken_pending++;
+      }
+    remove_special(i, partner);
+    clear_special_bits(i, partner);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::remove_special(int i, tagint partner)
+{
+  int *ns = atom->nspecial[i];
+  tagint *sp = atom->special[i];
+  for (int k = 0; k < ns[0]; k++) {
+    if (sp[k] != partner) continue;
+    for (int q = k; q < ns[2] - 1; q++) sp[q] = sp[q + 1];
+    ns[0]--;
+    ns[1]--;
+    ns[2]--;
+    return;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the pair was stored in the neighbour lists with special bits (weight 0):
+   clear them so the contact pair style sees it from the next step on.
+   Only lists that hold every owned atom (not skip lists) are edited.
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::clear_special_bits(int i, tagint partner)
+{
+  const tagint *tag = atom->tag;
+  for (int k = 0; k < neighbor->nlist; k++) {
+    NeighList *list = neighbor->lists[k];
+    if (!list || list->copy || list->inum != atom->nlocal || !list->firstneigh) continue;
+    int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj];
+      if ((j >> SBBITS & 3) && tag[j & NEIGHMASK] == partner) jlist[jj] = j & NEIGHMASK;
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   before atoms migrate and the bond list is rebuilt: remove turned-off
+   (type 0) beams from the owned atoms, history slots moved alike
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::setup_pre_exchange()
+{
+  nbroken_pending = 1;    // a restart file may hold beams broken before it was written
+  pre_exchange();
+}
+
+void FixIcedemBeamHistory::pre_exchange()
+{
+  int removed = 0;
+  if (nbroken_pending) {
+    int *num_bond = atom->num_bond;
+    int **bond_type = atom->bond_type;
+    tagint **bond_atom = atom->bond_atom;
+    for (int i = 0; i < atom->nlocal; i++) {
+      for (int m = 0; m < num_bond[i];) {
+        if (bond_type[i][m] != 0) {
+          m++;
+          continue;
+        }
+        const int last = num_bond[i] - 1;
+        bond_type[i][m] = bond_type[i][last];
+        bond_atom[i][m] = bond_atom[i][last];
+        memcpy(&hist[i][m * NHIST], &hist[i][last * NHIST], NHIST * sizeof(double));
+        memset(&hist[i][last * NHIST], 0, NHIST * sizeof(double));
+        num_bond[i]--;
+        removed++;
+      }
+    }
+    nbroken_pending = 0;
+  }
+  int all = 0;
+  MPI_Allreduce(&removed, &all, 1, MPI_INT, MPI_SUM, world);
+  atom->nbonds -= all / 2;    // newton_bond off: both atoms held a copy
+}
+
+/* ----------------------------------------------------------------------
+   1 = beams broken in total, 2 = broken in the current step, 3 = beams now
+------------------------------------------------------------------------- */
+
+double FixIcedemBeamHistory::compute_vector(int k)
+{
+  bigint local = 0, all = 0;
+  if (k == 0) local = nbroken_total;
+  else if (k == 1) local = (laststep == update->ntimestep) ? nbroken_step : 0;
+  else {
+    const tagint *tag = atom->tag;
+    for (int i = 0; i < atom->nlocal; i++)
+      for (int m = 0; m < atom->num_bond[i]; m++)
+        if (atom->bond_type[i][m] > 0 && tag[i] < atom->bond_atom[i][m]) local++;
+  }
+  MPI_Allreduce(&local, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  return (double) all;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::write_restart(FILE *fp)
+{
+  bigint all = 0;
+  MPI_Allreduce(&nbroken_total, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (comm->me == 0) {
+    double list[1] = {(double) all};
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 1, fp);
+  }
+}
+
+void FixIcedemBeamHistory::restart(char *buf)
+{
+  // the total is kept on rank 0 only, so the global sum stays right
+  const double *list = (const double *) buf;
+  nbroken_total = (comm->me == 0) ? (bigint) list[0] : 0;
 }

@@ -37,6 +37,11 @@ class FixIcedemBeamHistory : public Fix {
   ~FixIcedemBeamHistory() override;
   int setmask() override;
   void init() override;
+  void pre_exchange() override;
+  void setup_pre_exchange() override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
   void setup_post_neighbor() override;
   void post_neighbor() override;
   void min_post_neighbor() override { post_neighbor(); }
@@ -59,6 +64,10 @@ class FixIcedemBeamHistory : public Fix {
   int find_slot(int i, tagint partner) const;
   // copy a freshly set reference of owner's slot to the partner atom's slot
   void share_reference(int owner, int m, int partner);
+  // break the beam of bondlist entry n between local/ghost atoms a and b
+  // (a = lower ID): turn it off in the bond list and in both owned atoms,
+  // make the pair a contact from the next step on
+  void break_beam(int n, int a, int b);
 
   double **hist;    // per atom: nslot * NHIST values
   int *bslot;       // per bondlist entry: slot index in the owning atom
@@ -66,7 +75,13 @@ class FixIcedemBeamHistory : public Fix {
 
  private:
   int maxbondlist;
+  bigint nbroken_total;    // beams broken since the fix was created (counted once each)
+  bigint nbroken_step;     // beams broken during step laststep
+  bigint laststep;
+  int nbroken_pending;     // owned slots turned off, not yet removed (pre_exchange)
   void align_slots(int i);
+  void remove_special(int i, tagint partner);
+  void clear_special_bits(int i, tagint partner);
 };
 
 }    // namespace LAMMPS_NS

@@ -10,6 +10,7 @@
 #include "lammps.h"
 
 #include "bond_icedem_beam.h"
+#include "compute_icedem_beams.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_nve.h"
 #include "pair_icedem_contact.h"
@@ -48,7 +49,7 @@ template <class T> void *style_creator(void *lmp)
 {
   return (void *) new T((LAMMPS *) lmp);
 }
-template <class T> void *fix_creator(void *lmp, int argc, char **argv)
+template <class T> void *fix_creator(void *lmp, int argc, char **argv)  // also computes
 {
   return (void *) new T((LAMMPS *) lmp, argc, argv);
 }
@@ -80,6 +81,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "icedem/nve";
   plugin.info = "ICEDEM " ICEDEM_VERSION " disc integrator (symplectic Euler / Verlet)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_creator<FixIcedemNVE>;
+  (*reg)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "icedem/beams";
+  plugin.info = "ICEDEM " ICEDEM_VERSION " beam counts: broken, broken this step, present";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_creator<ComputeIcedemBeams>;
   (*reg)(&plugin, lmp);
 
   plugin.style = "fix";

@@ -137,7 +137,8 @@ void PairIcedemContact::init_style()
     if (!utils::strmatch(fix->style, "^pour") && !utils::strmatch(fix->style, "^deposit"))
       continue;
     for (int t = 1; t <= ntypes; t++) {
-      auto r = (double *) fix->extract("radius", t);
+      int itype = t;    // extract() overwrites its int & argument (sets it to 0)
+      auto r = (double *) fix->extract("radius", itype);
       if (r && *r > all[t]) all[t] = *r;
     }
   }

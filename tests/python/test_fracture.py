@@ -1,0 +1,176 @@
+"""Brittle breaking of icedem/beam (MODEL.md §3): threshold, accounting,
+broken pairs become contacts, rank independence and restart."""
+
+import re
+
+import numpy as np
+import pytest
+
+from icedem_testlib import deck_header, lammps, run_lmp, thermo, thermo_lines, write_data
+from lattice_gen import write_lattice
+
+KS, KB = 100.0, 10.0
+H = "c_beams"
+
+
+def _ramp_deck(style, threshold, v=0.01, dt=0.01, nsteps=400):
+    # disc 1 is held, disc 2 is moved at constant speed: eps(step) = v*step*dt/l0
+    return deck_header(cutoff=3.0, boundary="f f p") + f"""read_data data.two
+set group all density/disc 1.0
+pair_style zero 1.0
+pair_coeff * *
+bond_style icedem/beam {style}
+bond_coeff 1 {KS} {KB} 0.0 0.0 {threshold!r}
+group mover id 2
+fix 1 mover move linear {v} 0.0 0.0
+variable eps equal (x[2]-x[1]-1.0)/1.0
+compute beams all icedem/beams
+thermo_style custom step v_eps ebond {H}[1] {H}[2] {H}[3]
+thermo_modify format float %.15g
+thermo 1
+timestep {dt}
+run {nsteps}
+"""
+
+
+@pytest.mark.parametrize("criterion", ["energy", "strain"])
+def test_breaks_when_threshold_first_exceeded(tmp_path, criterion):
+    write_data(tmp_path / "data.two", [[0, 0], [1.0, 0]], [0.5, 0.5], bonds=[(1, 2)],
+               box=(-3, 5, -3, 3))
+    eps_c = 0.0237
+    thr = 0.5 * KS * eps_c**2 if criterion == "energy" else eps_c
+    style = "" if criterion == "energy" else "break strain"
+    _, out = run_lmp(_ramp_deck(style, thr), tmp_path)
+    cols, rows = thermo(out)[0]
+    eps, ebond = rows[:, cols.index("v_eps")], rows[:, cols.index("E_bond")]
+    broken, now = rows[:, cols.index(f"{H}[1]")], rows[:, cols.index(f"{H}[3]")]
+    k = int(np.argmax(broken > 0))                       # first step with a broken beam
+    assert broken[k] == 1 and broken[-1] == 1 and now[-1] == 0
+    assert eps[k] > eps_c and eps[k - 1] <= eps_c        # within one step's increment
+    assert eps[k] - eps_c < 0.01 * 0.01 + 1e-12
+    # before breaking the energy is the elastic one; after, the beam is gone
+    np.testing.assert_allclose(ebond[k - 1], 0.5 * KS * eps[k - 1] ** 2, rtol=1e-9)
+    assert np.all(ebond[k:] == 0.0)
+    np.testing.assert_array_equal(broken + now, 1.0)     # accounting, every step
+
+
+def test_break_no_never_breaks(tmp_path):
+    write_data(tmp_path / "data.two", [[0, 0], [1.0, 0]], [0.5, 0.5], bonds=[(1, 2)],
+               box=(-3, 5, -3, 3))
+    _, out = run_lmp(_ramp_deck("break no", 1e-6), tmp_path)
+    cols, rows = thermo(out)[0]
+    assert np.all(rows[:, cols.index(f"{H}[1]")] == 0)
+    assert rows[-1, cols.index("E_bond")] > 0.05    # eps = 0.04 reached, E = 0.08
+
+
+def test_broken_pair_becomes_contact(tmp_path):
+    """A beam compressed until it breaks: from the next step the same pair repels
+    through icedem/contact, with no neighbour-list rebuild in between (special bits
+    cleared in place) and after a rebuild (special list edited)."""
+    write_data(tmp_path / "data.two", [[0, 0], [1.0, 0]], [0.5, 0.5], bonds=[(1, 2)],
+               box=(-3, 5, -3, 3))
+    L = lammps()
+    L.command(f"shell cd {tmp_path}")
+    L.commands_string(deck_header(cutoff=3.0, boundary="f f p") + f"""read_data data.two
+set group all density/disc 1.0
+neighbor 0.5 bin
+neigh_modify every 1000 delay 1000 check no
+pair_style icedem/contact
+pair_coeff * * 500.0 0.0
+bond_style icedem/beam
+bond_coeff 1 {KS} {KB} 0.0 0.0 0.01
+compute beams all icedem/beams
+group mover id 2
+fix 1 mover move linear -0.01 0.0 0.0
+timestep 1.0
+thermo_style custom step ebond epair c_beams[1] c_beams[3]
+thermo 1
+run 5
+""")
+    # eps = -0.01 per step; E = 50 eps^2 exceeds 0.01 at step 2 (eps = -0.02)
+    assert L.numpy.extract_compute("beams", 0, 1)[0] == 1.0
+    assert L.get_thermo("ebond") == 0.0
+    f = L.numpy.extract_atom("f")
+    # contact at d = 0.95: ks eps / R with R = 1, eps = -0.05 -> disc 1 pushed to -x by 25
+    np.testing.assert_allclose(f[0, :2], [-25.0, 0.0], rtol=1e-9)
+    np.testing.assert_allclose(f[1, :2], [25.0, 0.0], rtol=1e-9)
+    np.testing.assert_allclose(L.get_thermo("epair"), 0.5 * 500.0 * 0.05**2, rtol=1e-9)
+    L.command("unfix 1")
+    L.command("run 0")          # neighbour lists rebuilt from the edited special list
+    f = L.numpy.extract_atom("f")
+    np.testing.assert_allclose(f[0, :2], [-25.0, 0.0], rtol=1e-9)
+    L.close()
+
+
+def _fracture_deck(nsteps, extra="", read="read_data ../data.lat", every=50):
+    return deck_header(cutoff=3.0, boundary="p p p") + f"""{read}
+set group all density/disc 1.0
+atom_modify sort 0 0.0
+pair_style icedem/contact
+pair_coeff * * 100.0 0.2
+bond_style icedem/beam
+bond_coeff 1 100.0 10.0 0.5 0.05 0.02
+fix 1 all icedem/nve
+timestep 0.005
+neighbor 0.3 bin
+neigh_modify every 20 delay 0 check no
+compute bl all property/local batom1 batom2
+compute beams all icedem/beams
+thermo_style custom step ebond epair ke press {H}[1] {H}[2] {H}[3]
+thermo_modify format float %.10g
+thermo {every}
+{extra}
+run {nsteps}
+"""
+
+
+def _bond_pairs(out_dir):
+    """Remaining beams as a set of (lower ID, higher ID) from the final dump local."""
+    lines = (out_dir / "dump.bonds").read_text().splitlines()
+    k = max(i for i, s in enumerate(lines) if s.startswith("ITEM: ENTRIES"))
+    pairs = set()
+    for s in lines[k + 1:]:
+        a, b = (int(float(v)) for v in s.split())
+        pairs.add((min(a, b), max(a, b)))
+    return pairs
+
+
+def test_fracture_accounting_and_two_ranks(tmp_path):
+    """A lattice shaken hard enough to crack: every step initial - broken = remaining;
+    the same thermo and the same surviving beams on 1 and 2 ranks."""
+    _, _, bonds, _ = write_lattice(tmp_path / "data.lat", 16, 16, periodic=True, seed=5,
+                                   vscale=0.3, wscale=1.0)
+    n0 = len(bonds)
+    res = {}
+    for nprocs in (1, 2):
+        wd = tmp_path / f"np{nprocs}"
+        _, out = run_lmp(_fracture_deck(1000, "dump b all local 1000 dump.bonds c_bl[1] c_bl[2]"),
+                         wd, nprocs=nprocs, timeout=180)
+        res[nprocs] = (out, _bond_pairs(wd))
+    out1, pairs1 = res[1]
+    cols, rows = thermo(out1)[0]
+    broken, now = rows[:, cols.index(f"{H}[1]")], rows[:, cols.index(f"{H}[3]")]
+    assert broken[-1] > 20 and now[-1] > 0.3 * n0          # it cracked, not dissolved
+    np.testing.assert_array_equal(broken + now, n0)
+    assert len(pairs1) == now[-1]
+    assert thermo_lines(out1) == thermo_lines(res[2][0])
+    assert pairs1 == res[2][1]
+    assert pairs1 <= {(min(a, b), max(a, b)) for a, b in bonds}
+
+
+def test_restart_in_mid_fracture(tmp_path):
+    write_lattice(tmp_path / "data.lat", 12, 12, periodic=True, seed=9, vscale=0.3, wscale=1.0)
+    _, full = run_lmp(_fracture_deck(200, every=20), tmp_path / "full")
+    _, first = run_lmp(_fracture_deck(100, every=20) + "write_restart ../mid.restart\n",
+                       tmp_path / "first")
+    deck2 = _fracture_deck(100, read="read_restart ../mid.restart", every=20).replace(
+        "read_restart ../mid.restart\nset group all density/disc 1.0\n",
+        "read_restart ../mid.restart\n").replace(
+        "fix 1 all icedem/nve", "fix 1 all icedem/nve\ncompute_modify thermo_temp extra/dof 2")
+    _, second = run_lmp(deck2, tmp_path / "second")
+    cols, rows = thermo(full)[0]
+    assert rows[-1, cols.index(f"{H}[1]")] > rows[len(rows) // 2, cols.index(f"{H}[1]")] > 0
+    tail_full = [s for s in thermo_lines(full) if not s.startswith("Step")]
+    tail_second = [s for s in thermo_lines(second) if not s.startswith("Step")]
+    # steps 100 .. 200 of the continuous run equal the restarted run
+    assert tail_full[5:] == tail_second
