@@ -239,8 +239,7 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
   const int nlocal = atom->nlocal;
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
-  const int *bslot = history->bslot;
-  int **bond_type = atom->bond_type;
+  double *bref = history->bref;
   const double *thresh = threshold;
   const bool strain = (criterion == BREAK_STRAIN);
   BeamResult r;
@@ -250,12 +249,10 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
     if (type <= 0) continue;
     const int i1 = bondlist[n][0];
     const int i2 = bondlist[n][1];
-    const int slot = bslot[n];
-    if (bond_type[i1][slot] <= 0) continue;    // broken earlier (periodic twin entry)
     int a = i1, b = i2;
     if (tag[a] > tag[b]) std::swap(a, b);
 
-    double *ref = history->ref(i1, slot);
+    double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
     if (ref[ICEDEM::REF_L0] == 0.0) set_reference(n, i1, i2, a, b, ref);
 
     const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
@@ -290,6 +287,12 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
 
 void BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *ref)
 {
+  // the twin entry of a beam through a periodic boundary may have set it already
+  double *stored = history->ref(i1, history->bslot[n]);
+  if (stored[ICEDEM::REF_L0] != 0.0) {
+    memcpy(ref, stored, ICEDEM::REF_SIZE * sizeof(double));
+    return;
+  }
   double **x = atom->x;
   double **quat = atom->quat;
   const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
@@ -298,6 +301,7 @@ void BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *
   if (!ICEDEM::beam_reference(d, za, zb, ref))
     error->one(FLERR, "bond_style icedem/beam: beam between atoms {} and {} has zero length",
                atom->tag[a], atom->tag[b]);
+  memcpy(stored, ref, ICEDEM::REF_SIZE * sizeof(double));
   history->share_reference(i1, history->bslot[n], i2);
 }
 

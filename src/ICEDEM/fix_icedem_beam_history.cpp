@@ -28,7 +28,8 @@ static_assert(FixIcedemBeamHistory::NHIST == 1 + ICEDEM::REF_SIZE, "history layo
 /* ---------------------------------------------------------------------- */
 
 FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), maxbondlist(0), nbroken_total(0),
+    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bref(nullptr), maxbondlist(0),
+    firstentry(nullptr), maxfirst(0), nbroken_total(0),
     nbroken_step(0), laststep(-1), nbroken_pending(0)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix ICEDEM_BEAM_HISTORY command (internal fix)");
@@ -58,6 +59,8 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(hist);
   memory->destroy(bslot);
+  memory->destroy(bref);
+  memory->destroy(firstentry);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -183,7 +186,14 @@ void FixIcedemBeamHistory::post_neighbor()
   if (nbondlist > maxbondlist) {
     maxbondlist = nbondlist + nbondlist / 4 + 64;
     memory->destroy(bslot);
+    memory->destroy(bref);
     memory->create(bslot, maxbondlist, "icedem/beam:bslot");
+    memory->create(bref, (bigint) maxbondlist * ICEDEM::REF_SIZE, "icedem/beam:bref");
+  }
+  if (atom->nlocal > maxfirst) {
+    maxfirst = atom->nmax;
+    memory->destroy(firstentry);
+    memory->create(firstentry, maxfirst, "icedem/beam:firstentry");
   }
 
   const int nlocal = atom->nlocal;
@@ -194,6 +204,7 @@ void FixIcedemBeamHistory::post_neighbor()
   int n = 0, bad = 0;
   for (int i = 0; i < nlocal; i++) {
     align_slots(i);
+    firstentry[i] = n;
     for (int m = 0; m < num_bond[i]; m++) {
       if (bond_type[i][m] <= 0) continue;
       int j = atom->map(bond_atom[i][m]);
@@ -204,7 +215,9 @@ void FixIcedemBeamHistory::post_neighbor()
           bad = 1;
           break;
         }
-        bslot[n++] = m;
+        bslot[n] = m;
+        memcpy(&bref[(bigint) n * ICEDEM::REF_SIZE], ref(i, m), ICEDEM::REF_SIZE * sizeof(double));
+        n++;
       }
     }
     if (bad) break;
@@ -293,7 +306,9 @@ void FixIcedemBeamHistory::break_beam(int n, int a, int b)
 {
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
-  neighbor->bondlist[n][2] = 0;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  bondlist[n][2] = 0;
   if (update->ntimestep != laststep) {
     laststep = update->ntimestep;
     nbroken_step = 0;
@@ -312,6 +327,10 @@ void FixIcedemBeamHistory::break_beam(int n, int a, int b)
         atom->bond_type[i][m] = 0;
         nbroken_pending++;
       }
+    // with both atoms owned here, a beam through a periodic boundary has a
+    // second bond-list entry (owned by the other atom): turn it off too
+    for (int k = firstentry[i]; k < nbondlist && bondlist[k][0] == i; k++)
+      if (tag[bondlist[k][1]] == partner) bondlist[k][2] = 0;
     remove_special(i, partner);
     clear_special_bits(i, partner);
   }

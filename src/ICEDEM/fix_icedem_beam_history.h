@@ -71,10 +71,14 @@ class FixIcedemBeamHistory : public Fix {
 
   double **hist;    // per atom: nslot * NHIST values
   int *bslot;       // per bondlist entry: slot index in the owning atom
+  double *bref;     // per bondlist entry: copy of the reference state (REF_SIZE
+                    // values, contiguous in bond-list order for the force loop)
   int nslot;        // slots per atom = atom->bond_per_atom at creation
 
  private:
   int maxbondlist;
+  int *firstentry;    // per owned atom: its first bond-list entry (or -1)
+  int maxfirst;
   bigint nbroken_total;    // beams broken since the fix was created (counted once each)
   bigint nbroken_step;     // beams broken during step laststep
   bigint laststep;

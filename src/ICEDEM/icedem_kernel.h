@@ -76,11 +76,34 @@ inline bool beam_reference(const Vec2 &d, const Vec2 &za, const Vec2 &zb, double
   return true;
 }
 
+// arg(c + i s) in (-pi, pi] of a unit complex number.  Beams in ice turn
+// little, so small angles take a branch-free series instead of a libm call:
+// for c > 0, |s| < 1/8 and |c + i s| = 1, arg = asin(s) = sum_k a_k s^(2k+1)
+// with a_k = binom(2k, k) / (4^k (2k + 1)); the terms up to k = 9 leave a
+// remainder below 2e-19 relative (under one ulp).  Anything else -> atan2.
+inline double unit_arg(double c, double s)
+{
+  const double z = s * s;
+  if (c > 0.0 && z < 0.015625 && std::fabs(c * c + z - 1.0) < 1.0e-12) {
+    double p = 0x1.3fde50d79435ep-7;    // a_9
+    p = p * z + 0x1.7a87878787878p-7;
+    p = p * z + 0x1.c99999999999ap-7;
+    p = p * z + 0x1.1c4ec4ec4ec4fp-6;
+    p = p * z + 0x1.6e8ba2e8ba2e9p-6;
+    p = p * z + 0x1.f1c71c71c71c7p-6;
+    p = p * z + 0x1.6db6db6db6db7p-5;
+    p = p * z + 0x1.3333333333333p-4;
+    p = p * z + 0x1.5555555555555p-3;    // a_1 = 1/6
+    return s + s * z * p;
+  }
+  return std::atan2(s, c);
+}
+
 // end rotation theta = arg(z e^{-i alpha} e^{-i beta}) in (-pi, pi]
 inline double end_rotation(const Vec2 &z, const Vec2 &rconj, double uc, double us)
 {
   const Vec2 p = cmul(z, rconj);
-  return std::atan2(p.x() * us + p.y() * uc, p.x() * uc - p.y() * us);
+  return unit_arg(p.x() * uc - p.y() * us, p.x() * us + p.y() * uc);
 }
 
 // Forces, torques and energy of one beam.  DAMP = false skips the damping

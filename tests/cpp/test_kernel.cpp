@@ -679,3 +679,28 @@ TEST(Contact, IsTheRepulsivePartOfTheBeamLaw)
     EXPECT_NEAR(e, b.energy, 1e-12 * ks);
   }
 }
+
+// The small-angle series of unit_arg() equals atan2 to round-off on its whole
+// range (|theta| < asin(1/8)), and large or non-unit arguments go to atan2.
+TEST(Rotation, UnitArgSeriesMatchesAtan2)
+{
+  std::mt19937 gen(4242);
+  std::uniform_real_distribution<double> u(-0.1254, 0.1254);
+  double worst = 0.0;
+  for (int k = 0; k < 200000; k++) {
+    const double th = u(gen);
+    const double c = std::cos(th), s = std::sin(th);
+    const double ref = std::atan2(s, c);
+    const double err = std::fabs(ICEDEM::unit_arg(c, s) - ref);
+    worst = std::max(worst, err / std::max(std::fabs(ref), 1e-300));
+  }
+  EXPECT_LT(worst, 4.0e-16);
+  EXPECT_DOUBLE_EQ(ICEDEM::unit_arg(1.0, 0.0), 0.0);
+  // outside the series' range: exactly atan2
+  for (double th : {0.2, -0.7, 2.5, -3.1, M_PI}) {
+    const double c = std::cos(th), s = std::sin(th);
+    EXPECT_EQ(ICEDEM::unit_arg(c, s), std::atan2(s, c));
+  }
+  // a non-unit vector is not a rotation the series may assume
+  EXPECT_EQ(ICEDEM::unit_arg(0.5, 0.05), std::atan2(0.05, 0.5));
+}
