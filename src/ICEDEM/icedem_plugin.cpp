@@ -45,53 +45,58 @@ typedef void (*lammpsplugin_regfunc)(lammpsplugin_t *, void *);
 }
 
 namespace {
-template <class T> void *style_creator(void *lmp)
+// creators: v1 for pair/bond/command styles, v2 (with arguments) for fix/compute
+template <class T> void *create_v1(void *lmp)
 {
   return (void *) new T((LAMMPS *) lmp);
 }
-template <class T> void *fix_creator(void *lmp, int argc, char **argv)  // also computes
+template <class T> void *create_v2(void *lmp, int argc, char **argv)
 {
   return (void *) new T((LAMMPS *) lmp, argc, argv);
 }
 
-const char AUTHOR[] = "ICEDEM developers";
+struct Registrar {
+  lammpsplugin_regfunc reg;
+  void *lmp, *handle;
+  template <class T> void v1(const char *style, const char *name, const char *info)
+  {
+    lammpsplugin_t p = record(style, name, info);
+    p.creator.v1 = (lammpsplugin_factory1 *) &create_v1<T>;
+    (*reg)(&p, lmp);
+  }
+  template <class T> void v2(const char *style, const char *name, const char *info)
+  {
+    lammpsplugin_t p = record(style, name, info);
+    p.creator.v2 = (lammpsplugin_factory2 *) &create_v2<T>;
+    (*reg)(&p, lmp);
+  }
+  lammpsplugin_t record(const char *style, const char *name, const char *info) const
+  {
+    lammpsplugin_t p;
+    p.version = ICEDEM_LAMMPS_VERSION;
+    p.author = "ICEDEM developers";
+    p.handle = handle;
+    p.style = style;
+    p.name = name;
+    p.info = info;
+    return p;
+  }
+};
 }    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
-  auto reg = (lammpsplugin_regfunc) regfunc;
-  lammpsplugin_t plugin;
-  plugin.version = ICEDEM_LAMMPS_VERSION;
-  plugin.author = AUTHOR;
-  plugin.handle = handle;
-
-  plugin.style = "bond";
-  plugin.name = "icedem/beam";
-  plugin.info = "ICEDEM " ICEDEM_VERSION " 2D elastic beam with bending, damping";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &style_creator<BondIcedemBeam>;
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "pair";
-  plugin.name = "icedem/contact";
-  plugin.info = "ICEDEM " ICEDEM_VERSION " disc contact: repulsive beam law with normal damping";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &style_creator<PairIcedemContact>;
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "icedem/nve";
-  plugin.info = "ICEDEM " ICEDEM_VERSION " disc integrator (symplectic Euler / Verlet)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_creator<FixIcedemNVE>;
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "compute";
-  plugin.name = "icedem/beams";
-  plugin.info = "ICEDEM " ICEDEM_VERSION " beam counts: broken, broken this step, present";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_creator<ComputeIcedemBeams>;
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "ICEDEM_BEAM_HISTORY";
-  plugin.info = "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_creator<FixIcedemBeamHistory>;
-  (*reg)(&plugin, lmp);
+  Registrar r{(lammpsplugin_regfunc) regfunc, lmp, handle};
+  r.v1<BondIcedemBeam>("bond", "icedem/beam",
+                       "ICEDEM " ICEDEM_VERSION " 2D elastic beam with bending, damping");
+  r.v1<PairIcedemContact>("pair", "icedem/contact",
+                          "ICEDEM " ICEDEM_VERSION
+                          " disc contact: repulsive beam law with normal damping");
+  r.v2<FixIcedemNVE>("fix", "icedem/nve",
+                     "ICEDEM " ICEDEM_VERSION " disc integrator (symplectic Euler / Verlet)");
+  r.v2<ComputeIcedemBeams>("compute", "icedem/beams",
+                           "ICEDEM " ICEDEM_VERSION
+                           " beam counts: broken, broken this step, present");
+  r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
+                             "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
 }
