@@ -5,6 +5,7 @@ declares it through the ``lammps.plugins`` entry point, so the ``lmp``
 command of the PyPI ``lammps`` package loads the ICEDEM styles by itself.
 """
 
+import os
 from pathlib import Path
 
 __version__ = "0.1.0"
@@ -13,10 +14,14 @@ _LIB = Path(__file__).resolve().parent / "lib"
 
 
 def plugin_dir() -> str:
-    """Folder holding icedemplugin.so (the ``lammps.plugins`` entry point)."""
-    return str(_LIB)
+    """Folder holding icedemplugin.so (the ``lammps.plugins`` entry point).
+
+    The environment variable ICEDEM_PLUGIN_DIR overrides it (developers
+    testing a plugin built elsewhere, e.g. ``build/dev``).
+    """
+    return os.environ.get("ICEDEM_PLUGIN_DIR") or str(_LIB)
 
 
 def plugin_path() -> str:
     """Full path of the plugin library."""
-    return str(_LIB / "icedemplugin.so")
+    return str(Path(plugin_dir()) / "icedemplugin.so")

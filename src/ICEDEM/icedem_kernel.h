@@ -172,6 +172,46 @@ inline bool contact_force(const ContactCoeff &c, double R, const Vec2 &d, const 
   return true;
 }
 
+// ---- tangential Coulomb friction (MODEL.md §4, an option) -----------------
+//
+// Spring-slider of Cundall & Strack in 2D.  The tangent of a contact is
+// s = r rotated by +90 deg (r = unit vector from disc a to disc b), so the
+// tangential spring elongation is one scalar xi along s that turns with the
+// contact and needs no rotation of the history.  With contact-point lever
+// arms ra, rb (the disc radii) the tangential slip velocity of b relative to
+// a at the contact is
+//     vt = dv . s - (wa ra + wb rb).
+// Each step xi += vt dt; trial force on a along s: ft = kt xi + gt vt; if
+// |ft| > mu fn the contact slides: ft = mu fn sign(ft) and xi is reset so the
+// spring holds that force (xi = (ft - gt vt) / kt).  Disc a gets ft s and
+// torque ra ft, disc b gets -ft s and torque rb ft.  Returns ft; slip_work is
+// the energy the slider dissipated in this step (>= 0).
+
+struct FrictionCoeff {
+  double mu;    // Coulomb coefficient
+  double kt;    // tangential spring stiffness (force / length)
+  double gt;    // tangential viscous damping (force / velocity), 0 = none
+};
+
+inline double friction_force(const FrictionCoeff &c, double fn, double vt, double dt, double &xi,
+                             double &slip_work)
+{
+  xi += vt * dt;
+  double ft = c.kt * xi + c.gt * vt;
+  const double fmax = c.mu * (fn > 0.0 ? fn : 0.0);
+  slip_work = 0.0;
+  if (std::fabs(ft) > fmax) {
+    const double fs = std::copysign(fmax, ft);
+    const double xi_new = (fs - c.gt * vt) / c.kt;
+    // energy released from the spring by the slip, dissipated by the slider
+    slip_work = 0.5 * c.kt * (xi * xi - xi_new * xi_new);
+    if (slip_work < 0.0) slip_work = 0.0;
+    xi = xi_new;
+    ft = fs;
+  }
+  return ft;
+}
+
 }    // namespace ICEDEM
 
 #endif
