@@ -1,4 +1,9 @@
-"""Command-line interface: ``icedem --help``."""
+"""Command-line interface: ``icedem --help``.
+
+Commands: plugin, moduli, fragments, plot.  Errors in the input (missing
+files or columns, bad values) print ``icedem <command>: error: ...`` and exit
+with status 2, without a traceback.
+"""
 
 import argparse
 import sys
@@ -6,17 +11,205 @@ import sys
 from . import __version__, plugin_path
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(prog="icedem", description="ICEDEM tools")
-    parser.add_argument("--version", action="version", version=f"icedem {__version__}")
-    sub = parser.add_subparsers(dest="command")
-    sub.add_parser("plugin", help="print the path of icedemplugin.so")
-    args = parser.parse_args(argv)
-    if args.command == "plugin":
-        print(plugin_path())
-        return 0
-    parser.print_help()
+class UserError(Exception):
+    pass
+
+
+def _cmd_plugin(args):
+    print(plugin_path())
     return 0
+
+
+def _cmd_moduli(args):
+    from . import moduli
+
+    rho = args.rho_b
+    if rho is None:
+        if args.cC is None or args.r_mean is None:
+            raise UserError("give --rho-b, or both --cC and --r-mean")
+        rho = moduli.rho_b_from_cC(args.cC, args.r_mean)
+    if args.Y is not None or args.nu is not None:
+        if args.Y is None or args.nu is None:
+            raise UserError("--Y and --nu go together")
+        if args.ks is not None or args.kb is not None:
+            raise UserError("give either --Y/--nu or --ks/--kb, not both")
+        ks, kb = moduli.beams_from_moduli(args.Y, args.nu, rho)
+        print(f"rho_b = {rho:.10g}")
+        print(f"ks = {ks:.10g}")
+        print(f"kb = {kb:.10g}")
+        Y, nu, mu, lam = moduli.moduli_from_beams(ks, kb, rho)
+    elif args.ks is not None and args.kb is not None:
+        Y, nu, mu, lam = moduli.moduli_from_beams(args.ks, args.kb, rho)
+        print(f"rho_b = {rho:.10g}")
+        print(f"Y = {Y:.10g}")
+        print(f"nu = {nu:.10g}")
+    else:
+        raise UserError("give --Y and --nu (-> ks, kb) or --ks and --kb (-> Y, nu)")
+    print(f"mu = {mu:.10g}")
+    print(f"lambda = {lam:.10g}")
+    if args.rho_area is not None:
+        print(f"c_p = {moduli.p_wave_speed(Y, nu, args.rho_area):.10g}")
+    return 0
+
+
+def _frame(path, frame):
+    from .io import read_dump
+    return read_dump(path, frame)
+
+
+def _cmd_fragments(args):
+    from . import fragments
+    from .io import read_beams
+
+    fr = _frame(args.dump, args.frame)
+    if args.beams:
+        beams = read_beams(args.beams, args.frame)
+        ids = fr.column("id")
+        sizes = fragments.fragment_sizes(len(ids), list(zip(beams["atom1"], beams["atom2"])),
+                                         ids=ids)
+        source = f"beams of {args.beams}"
+    else:
+        sizes = fragments.sizes_from_labels(fr.column(args.column))
+        source = f"column {args.column}"
+    print(f"# {args.dump} step {fr.step}: {fr.n_atoms} discs, {len(sizes)} fragments "
+          f"({source})")
+    print(f"largest = {int(sizes[0])}  calved (total - largest) = {int(sizes.sum() - sizes[0])}")
+    fit = None
+    if len(sizes) >= 2 + (args.min_tail or 0) and not args.no_fit:
+        try:
+            fit = fragments.fit_power_law(sizes, s_min=args.s_min, n_boot=args.bootstrap,
+                                          min_tail=args.min_tail)
+            print(f"tau = {fit.tau:.4f} +- {fit.tau_err:.4f} (s >= {fit.s_min:g}, "
+                  f"{fit.n_tail} fragments, KS {fit.ks:.3f})")
+        except ValueError as e:
+            print(f"no power-law fit: {e}")
+    else:
+        print("no power-law fit: too few fragments")
+    if args.sizes:
+        print("sizes:", " ".join(str(int(s)) for s in sizes))
+    if args.plot:
+        from .plot import plot_size_distribution
+        plot_size_distribution(sizes, fit=fit, out=args.plot,
+                               title=f"{args.dump} step {fr.step}")
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _cmd_plot(args):
+    import numpy as np
+
+    from .plot import plot_lattice
+
+    fr = _frame(args.dump, args.frame)
+    r = fr.column(args.radius)
+    disc_values, label = None, None
+    if args.color == "speed":
+        fr.require("vx", "vy")
+        disc_values, label = np.hypot(fr["vx"], fr["vy"]), "speed"
+        cmap = "viridis"
+    elif args.color != "none":
+        disc_values, label = fr.column(args.color), args.color
+        cmap = "tab20" if args.color.startswith("c_frag") or args.categorical else "viridis"
+    else:
+        cmap = "tab20"
+    beams = bvals = None
+    ids = fr.column("id")
+    if args.beams:
+        from .io import read_beams
+        b = read_beams(args.beams, args.frame)
+        beams = np.column_stack([b["atom1"], b["atom2"]])
+        if args.beam_value:
+            if args.beam_value not in b.dtype.names:
+                from .io import ColumnError
+                raise ColumnError(args.beam_value, b.dtype.names, args.beams)
+            bvals = b[args.beam_value]
+    box = (*fr.box[0], *fr.box[1]) if args.box else None
+    plot_lattice(fr.positions, r, beams=beams, ids=ids, beam_values=bvals,
+                 disc_values=disc_values, disc_cmap=cmap, out=args.out,
+                 disc_label=label if cmap != "tab20" else None, beam_label=args.beam_value,
+                 box=box, title=f"{args.dump} step {fr.step}")
+    print(f"wrote {args.out}")
+    return 0
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="icedem", description="ICEDEM tools")
+    p.add_argument("--version", action="version", version=f"icedem {__version__}")
+    sub = p.add_subparsers(dest="command")
+
+    sp = sub.add_parser("plugin", help="print the path of icedemplugin.so",
+                        description="Print the path of icedemplugin.so.")
+    sp.set_defaults(func=_cmd_plugin)
+
+    sp = sub.add_parser(
+        "moduli", help="Eq. 8: beam stiffnesses <-> elastic moduli",
+        description="Eq. 8 of Riikila et al. 2015 (MODEL.md section 7). Give --Y and --nu to "
+        "get ks, kb; or --ks and --kb to get Y, nu. The beam density is --rho-b (beams per "
+        "unit area) or --cC with --r-mean (rho_b = cC / r_mean^2). 2D moduli, unit depth.")
+    sp.add_argument("--Y", type=float, help="Young's modulus (2D)")
+    sp.add_argument("--nu", type=float, help="Poisson ratio (-1 < nu <= 1/3)")
+    sp.add_argument("--ks", type=float, help="axial beam stiffness (energy)")
+    sp.add_argument("--kb", type=float, help="bending beam stiffness (energy)")
+    sp.add_argument("--rho-b", type=float, dest="rho_b", help="beams per unit area")
+    sp.add_argument("--cC", type=float, help="c_C = rho_b <r>^2")
+    sp.add_argument("--r-mean", type=float, dest="r_mean", help="mean disc radius (with --cC)")
+    sp.add_argument("--rho-area", type=float, dest="rho_area",
+                    help="mass per unit area: also print the P-wave speed")
+    sp.set_defaults(func=_cmd_moduli)
+
+    sp = sub.add_parser(
+        "fragments", help="fragment sizes and power-law fit of one dump frame",
+        description="Fragment sizes of one frame of a dump custom file, from a fragment-ID "
+        "column (compute fragment/atom) or from a beam dump local (--beams); "
+        "maximum-likelihood power-law exponent with bootstrap error.")
+    sp.add_argument("dump", help="dump custom file (needs id and the fragment column)")
+    sp.add_argument("--frame", type=int, default=-1, help="frame index (default -1: last)")
+    sp.add_argument("--column", default="c_frag", help="fragment-ID column (default c_frag)")
+    sp.add_argument("--beams", help="dump local of beams (atom IDs in the first two columns) "
+                    "to use instead of the fragment column")
+    sp.add_argument("--s-min", type=float, dest="s_min",
+                    help="smallest size of the fit (default: KS-optimal)")
+    sp.add_argument("--min-tail", type=int, dest="min_tail", default=10,
+                    help="fewest fragments above s_min when choosing it (default 10)")
+    sp.add_argument("--bootstrap", type=int, default=200, help="bootstrap resamples (200)")
+    sp.add_argument("--no-fit", action="store_true", help="no power-law fit")
+    sp.add_argument("--sizes", action="store_true", help="print all sizes")
+    sp.add_argument("--plot", help="write the size distribution with the fit to this PNG")
+    sp.set_defaults(func=_cmd_fragments)
+
+    sp = sub.add_parser(
+        "plot", help="picture of one dump frame (discs, beams) as PNG",
+        description="Draw the discs of one dump frame as circles, coloured by a column "
+        "(fragment ID, speed ...), and optionally the beams of a beam dump local coloured "
+        "by a beam column (strain, engpot ...).")
+    sp.add_argument("dump", help="dump custom file with id x y radius")
+    sp.add_argument("--out", required=True, help="output PNG")
+    sp.add_argument("--frame", type=int, default=-1, help="frame index (default -1: last)")
+    sp.add_argument("--radius", default="radius", help="radius column (default radius)")
+    sp.add_argument("--color", default="none",
+                    help="disc colour: none, speed (from vx vy) or a column name (c_frag ...)")
+    sp.add_argument("--categorical", action="store_true",
+                    help="treat the colour column as labels")
+    sp.add_argument("--beams", help="dump local of beams (same frame index is used)")
+    sp.add_argument("--beam-value", dest="beam_value",
+                    help="beam column for the line colour (strain, engpot, ...)")
+    sp.add_argument("--box", action="store_true", help="limits from the dump box")
+    sp.set_defaults(func=_cmd_plot)
+    return p
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 0
+    try:
+        return args.func(args)
+    except (UserError, FileNotFoundError, KeyError, ValueError, IndexError) as e:
+        msg = e.args[0] if isinstance(e, KeyError) and e.args else str(e)
+        print(f"icedem {args.command}: error: {msg}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":
