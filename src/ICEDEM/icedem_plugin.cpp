@@ -13,6 +13,7 @@
 #include "compute_icedem_beams.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_nve.h"
+#include "fix_icedem_wall.h"
 #include "pair_icedem_contact.h"
 
 #ifndef ICEDEM_LAMMPS_VERSION
@@ -94,6 +95,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                           " disc contact: repulsive beam law with normal damping");
   r.v2<FixIcedemNVE>("fix", "icedem/nve",
                      "ICEDEM " ICEDEM_VERSION " disc integrator (symplectic Euler / Verlet)");
+  r.v2<FixIcedemWall>("fix", "icedem/wall",
+                      "ICEDEM " ICEDEM_VERSION " walls and bed (planes or region), contact law + friction");
   r.v2<ComputeIcedemBeams>("compute", "icedem/beams",
                            "ICEDEM " ICEDEM_VERSION
                            " beam counts: broken, broken this step, present");

@@ -1,0 +1,548 @@
+/* ----------------------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+
+   fix icedem/wall: rigid walls (x or y planes, or any LAMMPS region) that
+   push discs with the contact law of pair_style icedem/contact, the disc
+   against a body of infinite mass: l0 = r (disc radius), force ks eps / r
+   with eps = (dist - r) / r, normal damping gamma on the normal relative
+   velocity, and optional Coulomb friction (spring-slider with a scalar
+   history xi along the tangent, lever arm r).  The force law is the shared
+   kernel (icedem_kernel.h: contact_force, friction_force).
+------------------------------------------------------------------------- */
+
+#include "fix_icedem_wall.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "memory.h"
+#include "region.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using ICEDEM::Vec2;
+
+static constexpr int MAXSLOT = 8;    // most region contacts per disc with friction
+
+/* ---------------------------------------------------------------------- */
+
+FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), dim(0), haslo(0), hashi(0), lo0(0.0), hi0(0.0), vlo(0.0), vhi(0.0),
+    time_origin(0), idregion(nullptr), region(nullptr), region_reset(0), friction(0), nslot(0),
+    xi(nullptr), wid(nullptr), eng_local(0.0), ncontact_local(0.0), slip_local(0.0),
+    damp_local(0.0), vec_step_ok(0)
+{
+  fwall_local[0] = fwall_local[1] = 0.0;
+  for (double &v : vec_all) v = 0.0;
+  ccoeff = {0.0, 0.0};
+  fcoeff = {0.0, 0.0, 0.0};
+
+  if (domain->dimension != 2)
+    error->all(FLERR, "fix icedem/wall requires a 2d simulation (dimension 2)");
+  if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "fix icedem/wall requires atom attributes radius, omega and torque "
+                      "(use atom_style bpm/sphere or sphere)");
+
+  const std::string usage =
+      "fix ID group icedem/wall ks KS gamma G [friction MU KT [GT]] "
+      "xplane|yplane LO HI | region ID [move VLO VHI]";
+
+  // ---- coefficients
+  int iarg = 3;
+  if (iarg + 4 > narg || strcmp(arg[iarg], "ks") != 0 || strcmp(arg[iarg + 2], "gamma") != 0)
+    error->all(FLERR, "fix icedem/wall: expected 'ks KS gamma G' after the style name; usage: {}",
+               usage);
+  ccoeff.ks = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+  ccoeff.gamma = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+  if (!(ccoeff.ks > 0.0)) error->all(FLERR, "fix icedem/wall: ks must be > 0 (got {})", ccoeff.ks);
+  if (!(ccoeff.gamma >= 0.0))
+    error->all(FLERR, "fix icedem/wall: damping gamma must be >= 0 (got {})", ccoeff.gamma);
+  iarg += 4;
+
+  if (iarg < narg && strcmp(arg[iarg], "friction") == 0) {
+    if (iarg + 2 >= narg || !utils::is_double(arg[iarg + 1]) || !utils::is_double(arg[iarg + 2]))
+      error->all(FLERR, "fix icedem/wall: keyword friction needs MU KT [GT] (incomplete)");
+    friction = 1;
+    fcoeff.mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    fcoeff.kt = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+    iarg += 3;
+    if (iarg < narg && utils::is_double(arg[iarg])) {
+      fcoeff.gt = utils::numeric(FLERR, arg[iarg], false, lmp);
+      iarg++;
+    }
+    if (!(fcoeff.mu >= 0.0))
+      error->all(FLERR, "fix icedem/wall: friction coefficient mu must be >= 0 (got {})",
+                 fcoeff.mu);
+    if (!(fcoeff.kt > 0.0))
+      error->all(FLERR, "fix icedem/wall: tangential stiffness kt must be > 0 (got {})",
+                 fcoeff.kt);
+    if (!(fcoeff.gt >= 0.0))
+      error->all(FLERR, "fix icedem/wall: tangential damping gt must be >= 0 (got {})",
+                 fcoeff.gt);
+  }
+
+  // ---- wall style
+  if (iarg >= narg) error->all(FLERR, "fix icedem/wall: missing wall style; usage: {}", usage);
+  if (strcmp(arg[iarg], "xplane") == 0 || strcmp(arg[iarg], "yplane") == 0) {
+    wallstyle = (arg[iarg][0] == 'x') ? XPLANE : YPLANE;
+    dim = (wallstyle == XPLANE) ? 0 : 1;
+    if (iarg + 3 > narg)
+      error->all(FLERR, "fix icedem/wall: {} needs LO HI (NULL for no wall)", arg[iarg]);
+    if (strcmp(arg[iarg + 1], "NULL") != 0) {
+      haslo = 1;
+      lo0 = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    }
+    if (strcmp(arg[iarg + 2], "NULL") != 0) {
+      hashi = 1;
+      hi0 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+    }
+    if (!haslo && !hashi) error->all(FLERR, "fix icedem/wall: both planes are NULL");
+    if (haslo && hashi && !(lo0 < hi0))
+      error->all(FLERR, "fix icedem/wall: plane LO ({}) must be below HI ({})", lo0, hi0);
+    iarg += 3;
+  } else if (strcmp(arg[iarg], "region") == 0) {
+    wallstyle = REGION;
+    if (iarg + 2 > narg) error->all(FLERR, "fix icedem/wall: region needs a region ID");
+    region = domain->get_region_by_id(arg[iarg + 1]);
+    if (!region) error->all(FLERR, "fix icedem/wall: region {} does not exist", arg[iarg + 1]);
+    idregion = utils::strdup(arg[iarg + 1]);
+    iarg += 2;
+  } else {
+    error->all(FLERR, "fix icedem/wall: unknown wall style {}; usage: {}", arg[iarg], usage);
+  }
+
+  // ---- keywords
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "move") == 0) {
+      if (wallstyle == REGION)
+        error->all(FLERR, "fix icedem/wall: keyword move is for planes; a region moves with "
+                          "the move/rotate keywords of the region command");
+      if (iarg + 3 > narg) error->all(FLERR, "fix icedem/wall: keyword move needs VLO VHI");
+      vlo = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      vhi = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      iarg += 3;
+    } else {
+      error->all(FLERR, "fix icedem/wall: unknown keyword {}; usage: {}", arg[iarg], usage);
+    }
+  }
+
+  if (wallstyle != REGION) {
+    if (domain->triclinic) error->all(FLERR, "fix icedem/wall planes require an orthogonal box");
+    if (domain->periodicity[dim])
+      error->all(FLERR, "fix icedem/wall: cannot place a {} wall in a periodic dimension",
+                 dim == 0 ? "xplane" : "yplane");
+    check_planes_in_box(lo0, hi0);
+  }
+
+  time_origin = update->ntimestep;
+
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 6;
+  global_freq = 1;
+  extscalar = 1;
+  extvector = 1;
+  energy_global_flag = 1;
+  restart_global = 1;
+  dynamic_group_allow = 1;
+
+  if (friction) {
+    nslot = (wallstyle == REGION) ? region->tmax : 2;
+    if (nslot < 1) nslot = 1;
+    if (nslot > MAXSLOT)
+      error->all(FLERR,
+                 "fix icedem/wall: region {} can touch a disc at up to {} places; friction "
+                 "history supports at most {}",
+                 idregion, nslot, MAXSLOT);
+    restart_peratom = 1;
+    create_attribute = 1;
+    maxexchange = 2 * nslot;
+    grow_arrays(atom->nmax);
+    atom->add_callback(Atom::GROW);
+    atom->add_callback(Atom::RESTART);
+    for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixIcedemWall::~FixIcedemWall()
+{
+  if (friction) {
+    atom->delete_callback(id, Atom::GROW);
+    atom->delete_callback(id, Atom::RESTART);
+  }
+  memory->destroy(xi);
+  memory->destroy(wid);
+  delete[] idregion;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixIcedemWall::setmask()
+{
+  return POST_FORCE | MIN_POST_FORCE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemWall::init()
+{
+  if (wallstyle == REGION) {
+    Region *r = domain->get_region_by_id(idregion);
+    if (!r) error->all(FLERR, "fix icedem/wall: region {} does not exist", idregion);
+    if (r != region || region_reset) {
+      if (region_reset)
+        error->warning(FLERR, "fix icedem/wall: region {} does not match the restart file, "
+                              "resetting its motion", idregion);
+      region = r;
+      region->reset_vel();
+      region_reset = 0;
+    }
+    if (friction && region->tmax > nslot)
+      error->all(FLERR, "fix icedem/wall: region {} changed its number of contacts", idregion);
+  } else {
+    double wlo, whi;
+    wall_positions(wlo, whi);
+    check_planes_in_box(wlo, whi);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemWall::check_planes_in_box(double wlo, double whi)
+{
+  const char *name = dim == 0 ? "x" : "y";
+  if (haslo && wlo < domain->boxlo[dim])
+    error->all(FLERR, "fix icedem/wall: {}plane LO = {} is outside the box ({}lo = {})", name,
+               wlo, name, domain->boxlo[dim]);
+  if (hashi && whi > domain->boxhi[dim])
+    error->all(FLERR, "fix icedem/wall: {}plane HI = {} is outside the box ({}hi = {})", name,
+               whi, name, domain->boxhi[dim]);
+}
+
+void FixIcedemWall::wall_positions(double &wlo, double &whi) const
+{
+  const double t = (double) (update->ntimestep - time_origin) * update->dt;
+  wlo = lo0 + vlo * t;
+  whi = hi0 + vhi * t;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemWall::setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void FixIcedemWall::min_setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void FixIcedemWall::min_post_force(int vflag)
+{
+  post_force(vflag);
+}
+
+/* ---------------------------------------------------------------------- */
+
+inline void FixIcedemWall::clear_slot(int i, int k)
+{
+  if (!friction) return;
+  xi[i][k] = 0.0;
+  wid[i][k] = -1;
+}
+
+/* ----------------------------------------------------------------------
+   disc i against one wall: d = vector from the disc centre to the nearest
+   wall point, vw = wall velocity there, k = friction-history slot.
+   update_history = false (setup): forces from the stored history, which is
+   left as it is, and nothing is added to the dissipated energy.
+------------------------------------------------------------------------- */
+
+void FixIcedemWall::contact(int i, int k, const Vec2 &d, const double *vw, bool update_history)
+{
+  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const double r = atom->radius[i];
+  const Vec2 dv(vw[0] - v[i][0], vw[1] - v[i][1]);
+  Vec2 fa;
+  double e;
+  if (!ICEDEM::contact_force(ccoeff, r, d, dv, fa, e)) {
+    clear_slot(i, k);
+    return;
+  }
+  const double dt = update->dt;
+  const Vec2 rhat = d / d.norm();
+  if (update_history) {
+    const double ldot = rhat.dot(dv);
+    damp_local += ccoeff.gamma * ldot * ldot * dt;
+  }
+  Vec2 ftot = fa;
+  if (friction) {
+    const double fn = -fa.dot(rhat);    // compressive normal force (elastic + damping)
+    const Vec2 s(-rhat.y(), rhat.x());
+    const double vt = dv.dot(s) - omega[i][2] * r;    // the wall does not spin
+    double w = 0.0, ft;
+    double &x = xi[i][k];
+    if (update_history) {
+      // dissipated = work of the tangential force on the slip minus the change
+      // of the spring energy; this counts slip and tangential damping together
+      // and stays right while sliding with gt vt > mu fn (there the kernel's
+      // slip_work, clamped at 0, plus gt vt^2 dt would overcount)
+      const double e_old = 0.5 * fcoeff.kt * x * x;
+      ft = ICEDEM::friction_force(fcoeff, fn, vt, dt, x, w);
+      const double e_new = 0.5 * fcoeff.kt * x * x;
+      slip_local += ft * vt * dt - (e_new - e_old);
+      e += e_new;
+    } else {
+      double xcopy = x;
+      ft = ICEDEM::friction_force(fcoeff, fn, vt, 0.0, xcopy, w);
+      e += 0.5 * fcoeff.kt * x * x;
+    }
+    ftot += ft * s;
+    torque[i][2] += r * ft;
+  }
+  f[i][0] += ftot.x();
+  f[i][1] += ftot.y();
+  fwall_local[0] -= ftot.x();
+  fwall_local[1] -= ftot.y();
+  eng_local += e;
+  ncontact_local += 1.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemWall::post_force(int /*vflag*/)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const bool update_history = !update->setupflag;
+
+  eng_local = 0.0;
+  fwall_local[0] = fwall_local[1] = 0.0;
+  ncontact_local = 0.0;
+  vec_step_ok = 0;
+
+  if (wallstyle != REGION) {
+    double wlo, whi;
+    wall_positions(wlo, whi);
+    const double vwlo[2] = {dim == 0 ? vlo : 0.0, dim == 1 ? vlo : 0.0};
+    const double vwhi[2] = {dim == 0 ? vhi : 0.0, dim == 1 ? vhi : 0.0};
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      const double r = radius[i];
+      for (int side = 0; side < 2; side++) {
+        if (!(side ? hashi : haslo)) continue;
+        // distance of the centre from the wall, > 0 on the box side
+        const double dist = side ? whi - x[i][dim] : x[i][dim] - wlo;
+        if (!(dist > 0.0 && dist < r)) {
+          clear_slot(i, side);
+          continue;
+        }
+        Vec2 d(0.0, 0.0);
+        d[dim] = side ? dist : -dist;
+        contact(i, side, d, side ? vwhi : vwlo, update_history);
+      }
+    }
+    return;
+  }
+
+  // region wall: current position and velocity (set_velocity acts once per step)
+  const int dynamic = region->dynamic_check();
+  region->prematch();
+  if (dynamic) region->set_velocity();
+  double vw[3] = {0.0, 0.0, 0.0};
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    int nc = 0;
+    if (region->match(x[i][0], x[i][1], x[i][2]))
+      nc = region->surface(x[i][0], x[i][1], x[i][2], radius[i]);
+    if (friction && nc > nslot)
+      error->one(FLERR, "fix icedem/wall: disc touches region {} at {} places (at most {})",
+                 idregion, nc, nslot);
+    unsigned used = 0;
+    for (int ic = 0; ic < nc; ic++) {
+      const auto &c = region->contact[ic];
+      const Vec2 d(-c.delx, -c.dely);
+      if (dynamic) region->velocity_contact(vw, x[i], ic);
+      int k = 0;
+      if (friction) {
+        // the slot holding this wall's history, else a free one (fresh history)
+        for (k = 0; k < nslot; k++)
+          if (wid[i][k] == c.iwall) break;
+        if (k == nslot) {
+          for (k = 0; k < nslot; k++)
+            if (wid[i][k] < 0 && !(used & (1u << k))) break;
+          if (k == nslot) error->one(FLERR, "fix icedem/wall: no free friction-history slot");
+          wid[i][k] = c.iwall;
+          xi[i][k] = 0.0;
+        }
+        used |= 1u << k;
+      }
+      contact(i, k, d, vw, update_history);
+    }
+    // the disc has left every wall it does not touch now: forget their history
+    if (friction)
+      for (int k = 0; k < nslot; k++)
+        if (!(used & (1u << k))) clear_slot(i, k);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixIcedemWall::compute_scalar()
+{
+  double all = 0.0;
+  MPI_Allreduce(&eng_local, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
+
+/* ----------------------------------------------------------------------
+   1, 2 = total force on the wall(s) fx, fy; 3 = cumulative dissipated
+   energy; 4 = its friction part (slip and tangential damping gt); 5 = its
+   normal damping part (gamma); 6 = number of disc-wall contacts now
+------------------------------------------------------------------------- */
+
+double FixIcedemWall::compute_vector(int n)
+{
+  if (!vec_step_ok) {
+    const double loc[5] = {fwall_local[0], fwall_local[1], slip_local, damp_local,
+                           ncontact_local};
+    double all[5];
+    MPI_Allreduce(loc, all, 5, MPI_DOUBLE, MPI_SUM, world);
+    vec_all[0] = all[0];
+    vec_all[1] = all[1];
+    vec_all[2] = all[2] + all[3];
+    vec_all[3] = all[2];
+    vec_all[4] = all[3];
+    vec_all[5] = all[4];
+    vec_step_ok = 1;
+  }
+  return vec_all[n];
+}
+
+/* ----------------------------------------------------------------------
+   global restart: time origin of the planes, dissipated energy so far, and
+   the region's motion state (for its velocity after a restart)
+------------------------------------------------------------------------- */
+
+void FixIcedemWall::write_restart(FILE *fp)
+{
+  double loc[2] = {slip_local, damp_local}, all[2];
+  MPI_Allreduce(loc, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me != 0) return;
+  const double list[3] = {(double) time_origin, all[0], all[1]};
+  int rlen = 0;
+  if (region) region->length_restart_string(rlen);
+  int n = (int) sizeof(list) + rlen;
+  fwrite(&n, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 3, fp);
+  if (region) region->write_restart(fp);
+}
+
+void FixIcedemWall::restart(char *buf)
+{
+  double list[3];
+  memcpy(list, buf, sizeof(list));
+  time_origin = (bigint) list[0];
+  // the dissipated totals live on rank 0 (the vector sums over ranks)
+  slip_local = (comm->me == 0) ? list[1] : 0.0;
+  damp_local = (comm->me == 0) ? list[2] : 0.0;
+  if (region) {
+    int n = (int) sizeof(list);
+    if (!region->restart(buf, n)) region_reset = 1;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemWall::grow_arrays(int nmax)
+{
+  memory->grow(xi, nmax, nslot, "icedem/wall:xi");
+  memory->grow(wid, nmax, nslot, "icedem/wall:wid");
+}
+
+void FixIcedemWall::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int k = 0; k < nslot; k++) {
+    xi[j][k] = xi[i][k];
+    wid[j][k] = wid[i][k];
+  }
+}
+
+void FixIcedemWall::set_arrays(int i)
+{
+  for (int k = 0; k < nslot; k++) {
+    xi[i][k] = 0.0;
+    wid[i][k] = -1;
+  }
+}
+
+int FixIcedemWall::pack_exchange(int i, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < nslot; k++) {
+    buf[m++] = xi[i][k];
+    buf[m++] = ubuf(wid[i][k]).d;
+  }
+  return m;
+}
+
+int FixIcedemWall::unpack_exchange(int nlocal, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < nslot; k++) {
+    xi[nlocal][k] = buf[m++];
+    wid[nlocal][k] = (int) ubuf(buf[m++]).i;
+  }
+  return m;
+}
+
+int FixIcedemWall::pack_restart(int i, double *buf)
+{
+  int m = 1;
+  for (int k = 0; k < nslot; k++) {
+    buf[m++] = xi[i][k];
+    buf[m++] = ubuf(wid[i][k]).d;
+  }
+  buf[0] = m;
+  return m;
+}
+
+void FixIcedemWall::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  for (int k = 0; k < nslot; k++) {
+    xi[nlocal][k] = extra[nlocal][m++];
+    wid[nlocal][k] = (int) ubuf(extra[nlocal][m++]).i;
+  }
+}
+
+int FixIcedemWall::size_restart(int /*nlocal*/)
+{
+  return friction ? 1 + 2 * nslot : 0;
+}
+
+int FixIcedemWall::maxsize_restart()
+{
+  return friction ? 1 + 2 * nslot : 0;
+}
+
+double FixIcedemWall::memory_usage()
+{
+  if (!friction) return 0.0;
+  return (double) atom->nmax * nslot * (sizeof(double) + sizeof(int));
+}

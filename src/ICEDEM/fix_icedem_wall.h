@@ -1,0 +1,81 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(icedem/wall,FixIcedemWall);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_ICEDEM_WALL_H
+#define LMP_FIX_ICEDEM_WALL_H
+
+#include "fix.h"
+#include "icedem_kernel.h"
+
+namespace LAMMPS_NS {
+
+class FixIcedemWall : public Fix {
+ public:
+  FixIcedemWall(class LAMMPS *, int, char **);
+  ~FixIcedemWall() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void min_setup(int) override;
+  void post_force(int) override;
+  void min_post_force(int) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+ protected:
+  enum WallStyle { XPLANE, YPLANE, REGION };
+  int wallstyle;
+  int dim;                      // 0 (xplane) or 1 (yplane)
+  int haslo, hashi;             // plane walls present
+  double lo0, hi0;              // plane positions at time_origin
+  double vlo, vhi;              // plane velocities along +x (+y)
+  bigint time_origin;           // time step at which the planes are at lo0, hi0
+  char *idregion;
+  class Region *region;
+  int region_reset;             // restart data of the region did not match
+
+  ICEDEM::ContactCoeff ccoeff;
+  ICEDEM::FrictionCoeff fcoeff;
+  int friction;
+  int nslot;                    // friction-history slots per atom
+  double **xi;                  // tangential spring elongation per slot
+  int **wid;                    // wall id of a slot (-1 = free)
+
+  // this rank's sums: this step (energy, force on the walls) and cumulative
+  double eng_local, fwall_local[2], ncontact_local;
+  double slip_local, damp_local;    // cumulative dissipated energy
+  double vec_all[6];
+  int vec_step_ok;
+
+  void wall_positions(double &wlo, double &whi) const;
+  void check_planes_in_box(double wlo, double whi);
+  void clear_slot(int i, int k);
+  void contact(int i, int k, const ICEDEM::Vec2 &d, const double *vw, bool update_history);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
