@@ -185,7 +185,10 @@ inline bool contact_force(const ContactCoeff &c, double R, const Vec2 &d, const 
 // |ft| > mu fn the contact slides: ft = mu fn sign(ft) and xi is reset so the
 // spring holds that force (xi = (ft - gt vt) / kt).  Disc a gets ft s and
 // torque ra ft, disc b gets -ft s and torque rb ft.  Returns ft; slip_work is
-// the energy the slider dissipated in this step (>= 0).
+// the energy dissipated in this step by slider and damper, defined by the
+// discrete balance  slip_work = ft vt dt - (1/2 kt xi_new^2 - 1/2 kt xi_old^2)
+// (work of ft on the relative motion minus the spring energy change), so
+// that spring energy + dissipated work account exactly for that work.
 
 struct FrictionCoeff {
   double mu;    // Coulomb coefficient
@@ -196,19 +199,16 @@ struct FrictionCoeff {
 inline double friction_force(const FrictionCoeff &c, double fn, double vt, double dt, double &xi,
                              double &slip_work)
 {
+  const double xi_old = xi;
   xi += vt * dt;
   double ft = c.kt * xi + c.gt * vt;
   const double fmax = c.mu * (fn > 0.0 ? fn : 0.0);
-  slip_work = 0.0;
   if (std::fabs(ft) > fmax) {
     const double fs = std::copysign(fmax, ft);
-    const double xi_new = (fs - c.gt * vt) / c.kt;
-    // energy released from the spring by the slip, dissipated by the slider
-    slip_work = 0.5 * c.kt * (xi * xi - xi_new * xi_new);
-    if (slip_work < 0.0) slip_work = 0.0;
-    xi = xi_new;
+    xi = (fs - c.gt * vt) / c.kt;
     ft = fs;
   }
+  slip_work = ft * vt * dt - 0.5 * c.kt * (xi - xi_old) * (xi + xi_old);
   return ft;
 }
 

@@ -12,6 +12,7 @@
 #include "bond_icedem_beam.h"
 #include "compute_icedem_beams.h"
 #include "fix_icedem_beam_history.h"
+#include "fix_icedem_contact_history.h"
 #include "fix_icedem_nve.h"
 #include "pair_icedem_contact.h"
 
@@ -99,4 +100,6 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                            " beam counts: broken, broken this step, present");
   r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
                              "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
+  r.v2<FixIcedemContactHistory>("fix", "ICEDEM_CONTACT_HISTORY",
+                                "ICEDEM " ICEDEM_VERSION " internal contact friction history");
 }

@@ -31,14 +31,25 @@ class PairIcedemContact : public Pair {
   void write_data(FILE *) override;
   void write_data_all(FILE *) override;
   double single(int, int, int, int, double, double, double, double &) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
 
  protected:
   double **ks, **gamma;
   ICEDEM::ContactCoeff **coeffs;
   double *maxrad_type;    // largest radius per atom type (atoms present or to be poured)
 
+  // tangential friction (pair_coeff keyword friction), off unless requested
+  int **fricflag;                    // 1 = type pair has friction
+  double **mu, **kt, **gt;
+  ICEDEM::FrictionCoeff **fcoeffs;   // kernel copy; mu < 0 = no friction
+  int maxcontacts;                   // pair_style keyword max/contacts
+  bool friction;                     // some type pair has friction (set in init_style)
+  class FixIcedemContactHistory *history;
+
   void allocate();
   template <int EVFLAG, int NEWTON_PAIR> void eval();
+  template <int EVFLAG> void eval_friction();
 };
 
 }    // namespace LAMMPS_NS
