@@ -292,15 +292,11 @@ void FixIcedemWall::contact(int i, int k, const Vec2 &d, const double *vw, bool 
     double w = 0.0, ft;
     double &x = xi[i][k];
     if (update_history) {
-      // dissipated = work of the tangential force on the slip minus the change
-      // of the spring energy; this counts slip and tangential damping together
-      // and stays right while sliding with gt vt > mu fn (there the kernel's
-      // slip_work, clamped at 0, plus gt vt^2 dt would overcount)
-      const double e_old = 0.5 * fcoeff.kt * x * x;
+      // w = ft vt dt - change of the spring energy: slip and tangential
+      // damping together (the kernel's exact per-step balance)
       ft = ICEDEM::friction_force(fcoeff, fn, vt, dt, x, w);
-      const double e_new = 0.5 * fcoeff.kt * x * x;
-      slip_local += ft * vt * dt - (e_new - e_old);
-      e += e_new;
+      slip_local += w;
+      e += 0.5 * fcoeff.kt * x * x;
     } else {
       double xcopy = x;
       ft = ICEDEM::friction_force(fcoeff, fn, vt, 0.0, xcopy, w);

@@ -13,6 +13,7 @@
 #include "compute_icedem_beams.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_buoyancy.h"
+#include "fix_icedem_contact_history.h"
 #include "fix_icedem_nve.h"
 #include "fix_icedem_wall.h"
 #include "pair_icedem_contact.h"
@@ -105,4 +106,6 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                           "ICEDEM " ICEDEM_VERSION " buoyancy and water drag of discs");
   r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
                              "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
+  r.v2<FixIcedemContactHistory>("fix", "ICEDEM_CONTACT_HISTORY",
+                                "ICEDEM " ICEDEM_VERSION " internal contact friction history");
 }
