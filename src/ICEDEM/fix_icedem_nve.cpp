@@ -160,12 +160,36 @@ void FixIcedemNVE::initial_integrate(int /*vflag*/)
     const double dti = dtk / (0.5 * rmass[i] * radius[i] * radius[i]);
     v[i][0] += dtm * f[i][0];
     v[i][1] += dtm * f[i][1];
-    x[i][0] += dt * v[i][0];
-    x[i][1] += dt * v[i][1];
     omega[i][2] += dti * torque[i][2];
-    phi[i] += dt * omega[i][2];
+    const double dx = dt * v[i][0], dy = dt * v[i][1], dphi = dt * omega[i][2];
+    // blow-up guard, one compare: a step longer than half the radius, or any
+    // non-finite value (0 * inf and 0 * nan are nan, and nan fails the compare)
+    const double lim = 0.25 * radius[i] * radius[i];
+    if (!(dx * dx + dy * dy + 0.0 * (dphi + x[i][0] + x[i][1]) <= lim)) unstable(i, dx, dy, dphi);
+    x[i][0] += dx;
+    x[i][1] += dy;
+    phi[i] += dphi;
     if (quat) set_quat(i);
   }
+}
+
+/* ----------------------------------------------------------------------
+   stop a run that is blowing up, before it writes NaN
+------------------------------------------------------------------------- */
+
+void FixIcedemNVE::unstable(int i, double dx, double dy, double dphi)
+{
+  const double step = sqrt(dx * dx + dy * dy);
+  const char *what = std::isfinite(step) && std::isfinite(dphi) && std::isfinite(atom->x[i][0]) &&
+          std::isfinite(atom->x[i][1])
+      ? "moved"
+      : "has a non-finite position, velocity or spin: moved";
+  error->one(FLERR,
+             "fix icedem/nve: atom {} {} {:.6g} in one step (radius {:.6g}, ratio {:.3g} > "
+             "0.5) at step {} with time step {:.6g}: the run is unstable: reduce the time step "
+             "(compute icedem/dtcrit gives an estimate)",
+             atom->tag[i], what, step, atom->radius[i], step / atom->radius[i],
+             update->ntimestep, dt);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -45,6 +45,7 @@ class FixIcedemNVE : public Fix {
   double *phi;    // absolute (unwrapped) rotation angle of each disc
 
   void set_quat(int i);
+  [[noreturn]] void unstable(int i, double dx, double dy, double dphi);
 };
 
 }    // namespace LAMMPS_NS

@@ -287,3 +287,15 @@ void PairIcedemContact::write_data_all(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++)
       utils::print(fp, "{} {} {:.17g} {:.17g}\n", i, j, ks[i][j], gamma[i][j]);
 }
+
+/* ----------------------------------------------------------------------
+   per type pair coefficients (compute icedem/dtcrit, fix adapt)
+------------------------------------------------------------------------- */
+
+void *PairIcedemContact::extract(const char *str, int &dim)
+{
+  dim = 2;
+  if (strcmp(str, "ks") == 0) return (void *) ks;
+  if (strcmp(str, "gamma") == 0) return (void *) gamma;
+  return nullptr;
+}
