@@ -531,3 +531,15 @@ void PairIcedemContact::write_data_all(FILE *fp)
       utils::print(fp, "\n");
     }
 }
+
+/* ----------------------------------------------------------------------
+   per type pair coefficients (compute icedem/dtcrit, fix adapt)
+------------------------------------------------------------------------- */
+
+void *PairIcedemContact::extract(const char *str, int &dim)
+{
+  dim = 2;
+  if (strcmp(str, "ks") == 0) return (void *) ks;
+  if (strcmp(str, "gamma") == 0) return (void *) gamma;
+  return nullptr;
+}

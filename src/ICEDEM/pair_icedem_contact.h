@@ -33,6 +33,7 @@ class PairIcedemContact : public Pair {
   double single(int, int, int, int, double, double, double, double &) override;
   void write_restart_settings(FILE *) override;
   void read_restart_settings(FILE *) override;
+  void *extract(const char *, int &) override;
 
  protected:
   double **ks, **gamma;
