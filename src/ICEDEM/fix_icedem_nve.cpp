@@ -102,8 +102,10 @@ void FixIcedemNVE::init()
       // rotation angle from phi to the quaternion's rotation, in (-pi, pi]
       const double delta = atan2(zs * c - zc * s, zc * c + zs * s);
       phi[i] += delta;
+      set_quat(i);
     }
-    set_quat(i);
+    // else: keep the quaternion as it is (it follows phi to rounding, see
+    // turn_quat), so that a run split in two continues bit for bit
   }
 }
 
@@ -169,8 +171,38 @@ void FixIcedemNVE::initial_integrate(int /*vflag*/)
     x[i][0] += dx;
     x[i][1] += dy;
     phi[i] += dphi;
-    if (quat) set_quat(i);
+    if (quat) turn_quat(atom->quat[i], dphi);
   }
+}
+
+/* ----------------------------------------------------------------------
+   advance quat = (cos phi/2, 0, 0, sin phi/2) by the turn dphi of this step
+   without cos/sin of phi: multiply by (cos h, sin h), h = dphi/2, from their
+   Taylor series (|h| < 1/16: truncation below 1e-19 relative, under one ulp;
+   libm otherwise), then one Newton step towards |q| = 1 so that rounding
+   cannot accumulate in the norm.  The angle itself (phi) is kept exactly as
+   the sum of the turns; quat follows it to rounding (~1e-16 per step).
+------------------------------------------------------------------------- */
+
+inline void FixIcedemNVE::turn_quat(double *q, double dphi)
+{
+  const double h = 0.5 * dphi;
+  const double z = h * h;
+  double c, s;
+  if (z < 0.00390625) {
+    c = 1.0 + z * (-0.5 + z * (1.0 / 24.0 + z * (-1.0 / 720.0 + z * (1.0 / 40320.0))));
+    s = h * (1.0 + z * (-1.0 / 6.0 + z * (1.0 / 120.0 + z * (-1.0 / 5040.0 + z * (1.0 / 362880.0)))));
+  } else {
+    c = cos(h);
+    s = sin(h);
+  }
+  double qw = q[0] * c - q[3] * s;
+  double qz = q[0] * s + q[3] * c;
+  const double g = 1.5 - 0.5 * (qw * qw + qz * qz);
+  q[0] = qw * g;
+  q[1] = 0.0;
+  q[2] = 0.0;
+  q[3] = qz * g;
 }
 
 /* ----------------------------------------------------------------------

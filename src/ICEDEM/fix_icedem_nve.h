@@ -45,6 +45,7 @@ class FixIcedemNVE : public Fix {
   double *phi;    // absolute (unwrapped) rotation angle of each disc
 
   void set_quat(int i);
+  void turn_quat(double *q, double dphi);
   [[noreturn]] void unstable(int i, double dx, double dy, double dphi);
 };
 
