@@ -1,0 +1,539 @@
+/* ----------------------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+
+   fix icedem/creep: probabilistic sub-threshold breaking of beams and
+   re-creation of stress-free beams between close unbonded discs
+   (MODEL.md §3, viscous part).  Documentation: doc/fix_icedem_creep.md.
+
+   Every decision depends only on (lower atom ID, higher ID, step, seed)
+   through a counter-based hash and on arithmetic done in atom-ID order, so
+   the same run on any number of ranks, or continued from a restart file,
+   breaks and creates the same beams.
+------------------------------------------------------------------------- */
+
+#include "fix_icedem_creep.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_icedem_beam_history.h"
+#include "force.h"
+#include "bond.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include "icedem_kernel.h"
+#include "icedem_topology.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <utility>
+
+namespace LAMMPS_NS {
+// neigh_request.h is not installed with LAMMPS; only this member of the
+// request returned by Neighbor::add_request() is used (an exported,
+// non-virtual function of liblammps: a list with its own cutoff)
+class NeighRequest {
+ public:
+  void set_cutoff(double);
+};
+}    // namespace LAMMPS_NS
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static const char HISTORY_ID[] = "ICEDEM_BEAM_HISTORY";
+
+/* ----------------------------------------------------------------------
+   counter-based random numbers: splitmix64 finaliser applied to a chain of
+   the key words (each word is mixed in before the next)
+------------------------------------------------------------------------- */
+
+static inline uint64_t mix64(uint64_t z)
+{
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double FixIcedemCreep::uniform(uint64_t seed, int64_t lo, int64_t hi, int64_t step,
+                               uint64_t stream)
+{
+  uint64_t h = mix64(seed);
+  h = mix64(h ^ (uint64_t) lo);
+  h = mix64(h ^ (uint64_t) hi);
+  h = mix64(h ^ (uint64_t) step);
+  h = mix64(h ^ stream);
+  return (double) (h >> 11) * 0x1.0p-53;    // 53 random bits -> [0, 1)
+}
+
+enum { STREAM_BREAK = 1, STREAM_CREATE = 2 };
+
+/* ---------------------------------------------------------------------- */
+
+FixIcedemCreep::FixIcedemCreep(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), nu0(0.0), mexp(1.0), cnew(0.0), rate(0.0), maxbeams(-1), btype(1),
+    seed(0), do_break(false), do_create(false), rmax(0.0), cut_create(0.0), nbroken_total(0),
+    ncreated_total(0), ncalls_create(-1), history(nullptr), list(nullptr)
+{
+  if (narg < 4) error->all(FLERR, "Illegal fix icedem/creep command: missing N (check interval)");
+  nevery = utils::inumeric(FLERR, arg[3], false, lmp);
+  if (nevery < 1) error->all(FLERR, "fix icedem/creep: check interval N must be >= 1 (got {})", nevery);
+
+  bool have_seed = false, have_maxbeams = false;
+  int iarg = 4;
+  while (iarg < narg) {
+    const char *kw = arg[iarg];
+    auto need = [&](int n) {
+      if (iarg + n >= narg)
+        error->all(FLERR, "fix icedem/creep: keyword {} needs {} value(s)", kw, n);
+    };
+    if (strcmp(kw, "break") == 0) {
+      need(1);
+      nu0 = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(nu0 >= 0.0))
+        error->all(FLERR, "fix icedem/creep: break rate nu0 must be >= 0 (got {})", nu0);
+      do_break = nu0 > 0.0;
+      iarg += 2;
+    } else if (strcmp(kw, "exponent") == 0) {
+      need(1);
+      mexp = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(mexp >= 0.0))
+        error->all(FLERR, "fix icedem/creep: exponent m must be >= 0 (got {})", mexp);
+      iarg += 2;
+    } else if (strcmp(kw, "create") == 0) {
+      need(2);
+      cnew = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      rate = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (!(cnew >= 1.0))
+        error->all(FLERR, "fix icedem/creep: create range factor C_new must be >= 1 (got {})",
+                   cnew);
+      if (!(rate >= 0.0))
+        error->all(FLERR, "fix icedem/creep: create rate must be >= 0 (got {})", rate);
+      do_create = rate > 0.0;
+      iarg += 3;
+    } else if (strcmp(kw, "maxbeams") == 0) {
+      need(1);
+      maxbeams = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (maxbeams < 1)
+        error->all(FLERR, "fix icedem/creep: maxbeams must be >= 1 (got {})", maxbeams);
+      have_maxbeams = true;
+      iarg += 2;
+    } else if (strcmp(kw, "btype") == 0) {
+      need(1);
+      btype = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(kw, "seed") == 0) {
+      need(1);
+      const bigint s = utils::bnumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (s <= 0) error->all(FLERR, "fix icedem/creep: seed must be a positive integer");
+      seed = (uint64_t) s;
+      have_seed = true;
+      iarg += 2;
+    } else {
+      error->all(FLERR, "fix icedem/creep: unknown keyword {}", kw);
+    }
+  }
+  if (!have_seed) error->all(FLERR, "fix icedem/creep: keyword seed SEED is required");
+  if (do_create && !have_maxbeams)
+    error->all(FLERR, "fix icedem/creep: create needs maxbeams NB (largest number of beams per disc)");
+  if (btype < 1 || btype > atom->nbondtypes)
+    error->all(FLERR, "fix icedem/creep: btype {} is not a bond type (1 to {})", btype,
+               atom->nbondtypes);
+
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  comm_forward = 1;
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixIcedemCreep::~FixIcedemCreep() = default;
+
+/* ---------------------------------------------------------------------- */
+
+int FixIcedemCreep::setmask()
+{
+  return END_OF_STEP | POST_RUN;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemCreep::init()
+{
+  if (!force->bond || !force->bond_match("icedem/beam"))
+    error->all(FLERR, "fix icedem/creep requires bond_style icedem/beam");
+  history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
+  if (!history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
+  if (btype > atom->nbondtypes)
+    error->all(FLERR, "fix icedem/creep: btype {} is not a bond type", btype);
+
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+
+  // coordination and capacity (creation only)
+  if (do_create) {
+    int maxcoord = 0;
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      int c = 0;
+      for (int m = 0; m < atom->num_bond[i]; m++)
+        if (atom->bond_type[i][m] > 0) c++;
+      maxcoord = MAX(maxcoord, c);
+    }
+    int all = 0;
+    MPI_Allreduce(&maxcoord, &all, 1, MPI_INT, MPI_MAX, world);
+    if (all > maxbeams)
+      error->all(FLERR,
+                 "fix icedem/creep: maxbeams {} is below the current coordination (a disc of "
+                 "the group has {} beams)",
+                 maxbeams, all);
+    if (maxbeams > atom->bond_per_atom || maxbeams > history->nslot)
+      error->all(FLERR,
+                 "fix icedem/creep: maxbeams {} exceeds the bond capacity per atom ({}); raise "
+                 "extra/bond/per/atom (read_data or create_box) to at least {} more",
+                 maxbeams, MIN(atom->bond_per_atom, history->nslot),
+                 maxbeams - MIN(atom->bond_per_atom, history->nslot));
+    if (maxbeams > atom->maxspecial)
+      error->all(FLERR,
+                 "fix icedem/creep: maxbeams {} exceeds the special-list capacity per atom ({}); "
+                 "raise extra/special/per/atom (read_data or create_box)",
+                 maxbeams, atom->maxspecial);
+
+    double r = 0.0;
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) r = MAX(r, atom->radius[i]);
+    MPI_Allreduce(&r, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+    cut_create = cnew * 2.0 * rmax;
+    if (cut_create > 0.0) {
+      auto req = neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
+      req->set_cutoff(cut_create * (1.0 + 1.0e-10));
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemCreep::init_list(int /*id*/, NeighList *ptr)
+{
+  list = ptr;
+}
+
+/* ----------------------------------------------------------------------
+   a run that starts right after a check that created beams: if its setup
+   rebuilt the lists, the forced rebuild requested for the next step is not
+   needed (and would make a continued run differ from a restarted one)
+------------------------------------------------------------------------- */
+
+void FixIcedemCreep::setup(int /*vflag*/)
+{
+  if (next_reneighbor > update->ntimestep && neighbor->ncalls > ncalls_create)
+    next_reneighbor = -1;
+}
+
+/* ----------------------------------------------------------------------
+   beams broken since the last neighbour build stay in the atoms' bond
+   arrays as type 0 until the history fix removes them (pre_exchange).  A
+   restart file written now would carry them, and read_restart would put
+   those pairs back into the 1-2 special lists (no contact between them):
+   remove them at the end of every run.
+------------------------------------------------------------------------- */
+
+void FixIcedemCreep::post_run()
+{
+  if (history) history->pre_exchange();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemCreep::end_of_step()
+{
+  bigint local[2] = {0, 0}, all[2] = {0, 0};
+  if (do_break) local[0] = creep_break();
+
+  if (do_create && cut_create > 0.0) {
+    // ghosts must cover the new-beam range, with atoms moved up to skin/2
+    double cutcomm;
+    if (domain->triclinic) cutcomm = MAX(comm->cutghostuser, neighbor->cutneighmax);
+    else cutcomm = MIN(comm->cutghost[0], comm->cutghost[1]);
+    if (cut_create + neighbor->skin > cutcomm)
+      error->all(FLERR,
+                 "fix icedem/creep: new-beam range C_new*2*r_max = {:.6g} plus neighbor skin "
+                 "{:.6g} exceeds the ghost (communication) cutoff {:.6g}; use comm_modify cutoff "
+                 "{:.4f} or larger",
+                 cut_create, neighbor->skin, cutcomm,
+                 std::ceil((cut_create + neighbor->skin) * 1.0e4 + 1.0) * 1.0e-4);
+    local[1] = create_beams();
+  }
+  MPI_Allreduce(local, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  nbroken_total += all[0];
+  ncreated_total += all[1];
+  if (all[1] > 0) {
+    atom->nbonds += all[1];
+    next_reneighbor = update->ntimestep + 1;
+    ncalls_create = neighbor->ncalls;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   breaking: one kernel evaluation per active beam (tag order, as the bond
+   style does), one hash, one exp.  Returns the beams this rank counts
+   (those whose lower-ID atom it owns).
+------------------------------------------------------------------------- */
+
+bigint FixIcedemCreep::creep_break()
+{
+  int dim;
+  auto ks = (const double *) force->bond->extract("ks", dim);
+  auto kb = (const double *) force->bond->extract("kb", dim);
+  auto ec = (const double *) force->bond->extract("E_c", dim);
+  if (!ks || !kb || !ec) error->all(FLERR, "fix icedem/creep: cannot read icedem/beam coefficients");
+
+  double **x = atom->x;
+  double **quat = atom->quat;
+  const tagint *tag = atom->tag;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  const double *bref = history->bref;
+  const double dtn = update->dt * nevery;
+  const bigint step = update->ntimestep;
+  const bool linear = (mexp == 1.0);
+
+  bigint count = 0;
+  ICEDEM::BeamResult r;
+  const ICEDEM::Vec2 zero(0.0, 0.0);
+  for (int n = 0; n < nbondlist; n++) {
+    const int type = bondlist[n][2];
+    if (type <= 0) continue;
+    int a = bondlist[n][0], b = bondlist[n][1];
+    // an entry whose owned slot is already off (the twin entry of a beam
+    // through a periodic boundary, both atoms owned here) is stale
+    if (!ICEDEM::has_beam(atom, a, tag[b])) {
+      bondlist[n][2] = 0;
+      continue;
+    }
+    if (!(mask[a] & groupbit) || !(mask[b] & groupbit)) continue;
+    if (tag[a] > tag[b]) std::swap(a, b);
+    const double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
+    if (ref[ICEDEM::REF_L0] == 0.0) continue;    // not evaluated yet
+
+    const ICEDEM::Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
+    const ICEDEM::Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
+    const ICEDEM::Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
+    const ICEDEM::BeamCoeff c = {ks[type], kb[type], 0.0, 0.0};
+    ICEDEM::beam_force<false>(c, ref, d, zero, za, zb, 0.0, 0.0, r);
+
+    const double ratio = r.energy / ec[type];
+    const double nu = nu0 * (linear ? ratio : std::pow(ratio, mexp));
+    const double p = -std::expm1(-nu * dtn);
+    const double u = uniform(seed, tag[a], tag[b], step, STREAM_BREAK);
+    if (!(u < p)) continue;
+
+    // counted once: by the entry whose lower-ID atom is owned (a beam has
+    // exactly one such entry over all ranks, also a periodic twin pair)
+    if (a < nlocal) count++;
+    history->break_beam(n, a, b);
+  }
+  return count;
+}
+
+/* ---------------------------------------------------------------------- */
+
+bool FixIcedemCreep::is_bonded(int i, tagint partner) const
+{
+  // active beams only: a slot broken earlier (type 0, removed at the next
+  // neighbour build) does not count, so a broken pair may form a new beam at
+  // once; the new beam gets its own slot
+  return ICEDEM::has_beam(atom, i, partner);
+}
+
+/* ----------------------------------------------------------------------
+   creation.  Each owner ranks its atom's passing candidates by their hash
+   and publishes the K-th smallest (K = free beams of that atom) as a
+   threshold; a pair forms iff its hash is <= the thresholds of both atoms.
+   Both owners see the same numbers, so both add their side (no handshake)
+   and no disc gets more than maxbeams.
+------------------------------------------------------------------------- */
+
+bigint FixIcedemCreep::create_beams()
+{
+  neighbor->build_one(list);
+
+  double **x = atom->x;
+  double **quat = atom->quat;
+  const double *radius = atom->radius;
+  const tagint *tag = atom->tag;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const bigint step = update->ntimestep;
+  const double pc = -std::expm1(-rate * update->dt * nevery);
+
+  if ((int) thresh.size() < atom->nmax) thresh.resize(atom->nmax);
+  cand.clear();
+  cfirst.assign(nlocal + 1, 0);
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  std::vector<int> pos(nlocal, -1);
+  for (int ii = 0; ii < inum; ii++) pos[ilist[ii]] = ii;
+
+  for (int i = 0; i < nlocal; i++) {
+    cfirst[i] = (int) cand.size();
+    thresh[i] = -1.0;
+    if (!(mask[i] & groupbit) || pos[i] < 0) continue;
+    int active = 0;
+    for (int m = 0; m < atom->num_bond[i]; m++)
+      if (atom->bond_type[i][m] > 0) active++;
+    int k = maxbeams - active;
+    k = MIN(k, atom->bond_per_atom - atom->num_bond[i]);
+    k = MIN(k, history->nslot - atom->num_bond[i]);
+    k = MIN(k, atom->maxspecial - atom->nspecial[i][2]);
+    if (k <= 0) continue;
+
+    const int *jlist = list->firstneigh[pos[i]];
+    const int jnum = list->numneigh[pos[i]];
+    const size_t first = cand.size();
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit)) continue;
+      const tagint tj = tag[j];
+      if (tj == tag[i]) continue;
+      // distance in tag order: both owners do the same arithmetic
+      int a = i, b = j;
+      if (tag[a] > tag[b]) std::swap(a, b);
+      const double dx = x[b][0] - x[a][0], dy = x[b][1] - x[a][1];
+      const double rs = cnew * (radius[a] + radius[b]);
+      const double dsq = dx * dx + dy * dy;
+      if (dsq > rs * rs || !(dsq > 0.0)) continue;
+      if (is_bonded(i, tj)) continue;
+      const double u = uniform(seed, tag[a], tag[b], step, STREAM_CREATE);
+      if (!(u < pc)) continue;
+      // one entry per partner: a small periodic box may list several images
+      bool dup = false;
+      for (size_t q = first; q < cand.size(); q++)
+        if (cand[q].partner == tj) {
+          const double ex = x[cand[q].j][0] - x[i][0], ey = x[cand[q].j][1] - x[i][1];
+          if (dx * dx + dy * dy < ex * ex + ey * ey) cand[q].j = j;
+          dup = true;
+          break;
+        }
+      if (!dup) cand.push_back({u, tj, j});
+    }
+    const int nc = (int) (cand.size() - first);
+    if (nc == 0) continue;
+    if (nc <= k) {
+      thresh[i] = 2.0;    // all of them may form
+    } else {
+      std::nth_element(cand.begin() + first, cand.begin() + first + (k - 1), cand.end(),
+                       [](const Cand &p, const Cand &q) { return p.u < q.u; });
+      thresh[i] = cand[first + k - 1].u;
+    }
+  }
+  cfirst[nlocal] = (int) cand.size();
+
+  for (int i = nlocal; i < nall; i++) thresh[i] = -1.0;
+  comm->forward_comm(this);
+
+  bigint count = 0;
+  int failed = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (thresh[i] < 0.0) continue;
+    for (int q = cfirst[i]; q < cfirst[i + 1]; q++) {
+      const Cand &c = cand[q];
+      if (c.u > thresh[i] || c.u > thresh[c.j]) continue;
+      const int res = ICEDEM::add_beam(atom, history, i, c.partner, btype);
+      if (res != ICEDEM::ADD_OK) {
+        failed = 1;
+        continue;
+      }
+      if (tag[i] < c.partner) count++;
+      // stress-free in the configuration of this step (tag order, as the
+      // bond style would do), stored now so that a restart written at this
+      // step continues exactly like an uninterrupted run
+      int a = i, b = c.j;
+      if (tag[a] > tag[b]) std::swap(a, b);
+      const ICEDEM::Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
+      const ICEDEM::Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
+      const ICEDEM::Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
+      ICEDEM::beam_reference(d, za, zb, history->ref(i, atom->num_bond[i] - 1));
+    }
+  }
+  if (failed)
+    error->one(FLERR, "fix icedem/creep: could not add a beam at step {} (capacity)", step);
+  return count;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixIcedemCreep::pack_forward_comm(int n, int *lst, double *buf, int /*pbc_flag*/,
+                                      int * /*pbc*/)
+{
+  for (int k = 0; k < n; k++) buf[k] = thresh[lst[k]];
+  return n;
+}
+
+void FixIcedemCreep::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) thresh[first + k] = buf[k];
+}
+
+/* ----------------------------------------------------------------------
+   1 = beams broken by creep (total), 2 = beams created (total),
+   3 = active beams now
+------------------------------------------------------------------------- */
+
+double FixIcedemCreep::compute_vector(int k)
+{
+  if (k == 0) return (double) nbroken_total;
+  if (k == 1) return (double) ncreated_total;
+  bigint local = 0, all = 0;
+  const tagint *tag = atom->tag;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < atom->num_bond[i]; m++)
+      if (atom->bond_type[i][m] > 0 && tag[i] < atom->bond_atom[i][m]) local++;
+  MPI_Allreduce(&local, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  return (double) all;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixIcedemCreep::write_restart(FILE *fp)
+{
+  if (comm->me == 0) {
+    double list2[2] = {(double) nbroken_total, (double) ncreated_total};
+    int size = sizeof(list2);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list2, sizeof(double), 2, fp);
+  }
+}
+
+void FixIcedemCreep::restart(char *buf)
+{
+  // every rank receives the buffer: the totals stay identical on all ranks
+  const double *list2 = (const double *) buf;
+  nbroken_total = (bigint) list2[0];
+  ncreated_total = (bigint) list2[1];
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixIcedemCreep::memory_usage()
+{
+  return (double) thresh.capacity() * sizeof(double) + (double) cand.capacity() * sizeof(Cand) +
+      (double) cfirst.capacity() * sizeof(int);
+}

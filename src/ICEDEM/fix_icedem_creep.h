@@ -1,0 +1,86 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   ICEDEM - discrete-element glacial ice for LAMMPS
+   Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(icedem/creep,FixIcedemCreep);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_ICEDEM_CREEP_H
+#define LMP_FIX_ICEDEM_CREEP_H
+
+#include "fix.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixIcedemBeamHistory;
+
+// fix ID group icedem/creep N seed SEED [break NU0] [exponent M]
+//                             [create CNEW RATE] [maxbeams NB] [btype T]
+//
+// Viscous part of the ICEDEM model (MODEL.md §3): every N steps each active
+// beam breaks with probability 1 - exp(-nu N dt), nu = nu0 (E/E_c)^m, and
+// unbonded pairs of the group with d <= CNEW (r1 + r2) form a new stress-free
+// beam with probability 1 - exp(-RATE N dt), at most NB beams per disc.
+// Random numbers come from a hash of (lower ID, higher ID, step, seed), so
+// results do not depend on the number of MPI ranks and restarts continue the
+// same sequence.
+
+class FixIcedemCreep : public Fix {
+ public:
+  FixIcedemCreep(class LAMMPS *, int, char **);
+  ~FixIcedemCreep() override;
+  int setmask() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void setup(int) override;
+  void post_run() override;
+  void end_of_step() override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double memory_usage() override;
+
+  // uniform double in [0, 1) from the counter-based hash (exposed for tests)
+  static double uniform(uint64_t seed, int64_t lo, int64_t hi, int64_t step, uint64_t stream);
+
+ private:
+  double nu0, mexp;           // breaking: rate prefactor and exponent m
+  double cnew, rate;          // creation: range factor and rate
+  int maxbeams, btype;        // creation: cap per disc, bond type of new beams
+  uint64_t seed;
+  bool do_break, do_create;
+
+  double rmax;                // largest disc radius in the group (at init)
+  double cut_create;          // CNEW * 2 rmax: cutoff of the candidate list
+  bigint nbroken_total, ncreated_total;    // identical on all ranks
+  bigint ncalls_create;    // neighbor->ncalls when beams were last created
+
+  FixIcedemBeamHistory *history;
+  class NeighList *list;
+  std::vector<double> thresh;    // per atom (owned + ghost): largest hash that may form
+  struct Cand {
+    double u;                    // the pair's uniform number
+    tagint partner;
+    int j;                       // local index of the (closest) image
+  };
+  std::vector<Cand> cand;        // passing candidates of all owned atoms
+  std::vector<int> cfirst;       // per owned atom: its first entry in cand (+ end)
+
+  bigint creep_break();
+  bigint create_beams();
+  bool is_bonded(int i, tagint partner) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
