@@ -15,6 +15,7 @@
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_buoyancy.h"
 #include "fix_icedem_contact_history.h"
+#include "fix_icedem_creep.h"
 #include "fix_icedem_nve.h"
 #include "fix_icedem_wall.h"
 #include "pair_icedem_contact.h"
@@ -108,6 +109,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   r.v2<ComputeIcedemDtcrit>("compute", "icedem/dtcrit",
                             "ICEDEM " ICEDEM_VERSION
                             " critical time step estimate (Gershgorin bound, with damping)");
+  r.v2<FixIcedemCreep>("fix", "icedem/creep",
+                       "ICEDEM " ICEDEM_VERSION
+                       " viscous creep: stress-dependent beam breaking and re-creation");
   r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
                              "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
   r.v2<FixIcedemContactHistory>("fix", "ICEDEM_CONTACT_HISTORY",
