@@ -704,3 +704,91 @@ TEST(Rotation, UnitArgSeriesMatchesAtan2)
   // a non-unit vector is not a rotation the series may assume
   EXPECT_EQ(ICEDEM::unit_arg(0.5, 0.05), std::atan2(0.05, 0.5));
 }
+
+// ---- tangential friction (friction_force) ------------------------------------------
+// Spring-slider law, written out here: xi_trial = xi + vt dt, ft = kt xi_trial +
+// gt vt; if |ft| > mu max(fn, 0): ft = mu fn sign(ft), xi = (ft - gt vt) / kt.
+// slip_work = ft vt dt - (1/2 kt xi_new^2 - 1/2 kt xi_old^2).
+
+TEST(Friction, StickIsSpringPlusDashpotAndAdvancesXi)
+{
+  const ICEDEM::FrictionCoeff c{0.5, 200.0, 3.0};
+  const double fn = 10.0, vt = 0.02, dt = 1e-3;
+  double xi = 1e-3, w = -1.0;
+  const double ft = ICEDEM::friction_force(c, fn, vt, dt, xi, w);
+  EXPECT_DOUBLE_EQ(xi, 1e-3 + 0.02e-3);
+  EXPECT_NEAR(ft, 200.0 * 1.02e-3 + 3.0 * 0.02, 1e-15);
+  EXPECT_LT(std::fabs(ft), c.mu * fn);    // really sticking: 0.264 < 5
+  // discrete balance; with gt the damper dissipates gt vt^2 dt plus O(dt^2)
+  EXPECT_NEAR(w, ft * vt * dt - 0.5 * c.kt * (xi * xi - 1e-6), 1e-18);
+  EXPECT_GT(w, 0.0);
+}
+
+TEST(Friction, SlipIsCappedAtMuFnWithSignAndXiReset)
+{
+  const ICEDEM::FrictionCoeff c{0.3, 1000.0, 2.0};
+  const double fn = 4.0, dt = 1e-3;
+  for (double sgn : {1.0, -1.0}) {
+    const double vt = sgn * 0.5;
+    double xi = sgn * 1.1e-3, w = 0.0;    // trial 1000 * 1.6e-3 + 1 = 2.6 > 1.2
+    const double ft = ICEDEM::friction_force(c, fn, vt, dt, xi, w);
+    EXPECT_DOUBLE_EQ(ft, sgn * 0.3 * 4.0);
+    EXPECT_NEAR(c.kt * xi + c.gt * vt, ft, 1e-14);
+    EXPECT_NEAR(xi, sgn * (1.2 - 1.0) / 1000.0, 1e-17);
+    EXPECT_NEAR(w, ft * vt * dt - 0.5 * c.kt * (xi * xi - 1.1e-3 * 1.1e-3), 1e-17);
+    EXPECT_GT(w, 0.0);
+  }
+}
+
+TEST(Friction, NoNormalLoadNoTangentialForce)
+{
+  const ICEDEM::FrictionCoeff c{0.5, 100.0, 1.0};
+  for (double fn : {0.0, -3.0}) {
+    double xi = 2e-3, w = -1.0;
+    const double ft = ICEDEM::friction_force(c, fn, 0.7, 1e-3, xi, w);
+    EXPECT_EQ(ft, 0.0);
+    EXPECT_NEAR(xi, -0.7 / 100.0, 1e-17);    // spring reset to hold kt xi + gt vt = 0
+    // the spring energy it held is released as dissipation
+    EXPECT_NEAR(w, 0.5 * 100.0 * (4e-6 - xi * xi), 1e-15);
+  }
+  // mu = 0: frictionless, same
+  double xi = 1e-3, w = 0.0;
+  EXPECT_EQ(ICEDEM::friction_force({0.0, 50.0, 0.0}, 5.0, 0.3, 1e-3, xi, w), 0.0);
+  EXPECT_EQ(xi, 0.0);
+  EXPECT_NEAR(w, 0.5 * 50.0 * 1e-6, 1e-18);
+}
+
+// gt = 0: the spring-slider dissipates, never creates, energy step by step, in
+// stick (w = 1/2 kt (vt dt)^2 > 0, the first-order rule's own dissipation) and in
+// slip; over a random history the summed slip work plus the final spring energy
+// is the summed ft vt dt to round-off.
+TEST(Friction, SlipWorkIsNonNegativeAndBalancesWithoutDamper)
+{
+  std::mt19937 gen(77);
+  std::uniform_real_distribution<double> uv(-1.0, 1.0), uf(-2.0, 10.0);
+  const ICEDEM::FrictionCoeff c{0.4, 500.0, 0.0};
+  const double dt = 1e-3;
+  double xi = 0.0, work = 0.0, diss = 0.0;
+  int nstick = 0, nslip = 0;
+  for (int k = 0; k < 20000; k++) {
+    const double vt = uv(gen) * (k % 7 == 0 ? 5.0 : 0.05);
+    const double fn = uf(gen);
+    const double xi_old = xi;
+    double w;
+    const double ft = ICEDEM::friction_force(c, fn, vt, dt, xi, w);
+    EXPECT_GE(w, 0.0) << "step " << k;
+    EXPECT_NEAR(w, ft * vt * dt - 0.5 * c.kt * (xi * xi - xi_old * xi_old), 1e-15);
+    EXPECT_LE(std::fabs(ft), c.mu * std::max(fn, 0.0) * (1 + 1e-15));
+    if (std::fabs(ft) < c.mu * fn * (1 - 1e-12)) {
+      nstick++;
+      EXPECT_NEAR(w, 0.5 * c.kt * vt * vt * dt * dt, 1e-15);
+    } else {
+      nslip++;
+    }
+    work += ft * vt * dt;
+    diss += w;
+  }
+  EXPECT_GT(nstick, 1000);
+  EXPECT_GT(nslip, 1000);
+  EXPECT_NEAR(diss + 0.5 * c.kt * xi * xi, work, 1e-12 * std::max(1.0, std::fabs(work)));
+}

@@ -368,9 +368,12 @@ def test_one_vs_two_ranks(tmp_path):
     assert last[8] >= 1.0                       # discs touch the bump
 
 
-def test_restart_continues_friction_history(tmp_path):
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_restart_continues_friction_history(tmp_path, nprocs):
     """Restart mid-run: the friction history (per-atom), dissipated energy and
-    plane time origin are restart data; thermo continues identically."""
+    plane time origin are restart data; thermo continues identically, also
+    when all three runs use 2 ranks (the history migrates with its discs and
+    is read back on the rank that owns each disc)."""
     _pile_data(tmp_path / "pile.data")
     # bitwise continuation needs the same force-summation order: neighbour
     # lists built at fixed steps (every 20, so also at the restart step 2000)
@@ -378,6 +381,55 @@ def test_restart_continues_friction_history(tmp_path):
                                            "thermo_modify format float %20.15g")
     head = head.replace("neigh_modify every 1 delay 0 check yes",
                         "neigh_modify every 20 delay 0 check no")
+    tail = head.split("fix nve all icedem/nve\n", 1)[1]
+    _, out_a = run_lmp(head + "run 4000\n", tmp_path, name="in.A", timeout=300,
+                       nprocs=nprocs)
+    run_lmp(head + "run 2000\nwrite_restart mid.rst\n", tmp_path, name="in.B1", timeout=300,
+            nprocs=nprocs)
+    deck_b2 = ("read_restart mid.rst\ncompute_modify thermo_temp extra/dof 2\n"
+               + "region bump cylinder z 1.0 -0.5 1.2 INF INF side out\n"
+               + "fix nve all icedem/nve\n" + tail + "run 2000\n")
+    _, out_b2 = run_lmp(deck_b2, tmp_path, name="in.B2", timeout=300,
+                        nprocs=nprocs)
+    la, lb = thermo_lines(out_a), thermo_lines(out_b2)
+    k = la.index(next(s for s in la if s.split()[0] == "2000"))
+    if nprocs == 1:
+        assert lb[1:] == la[k:], "thermo after restart differs from the continuous run"
+    else:
+        # f_floor[3] and f_bump[3], the dissipation so far, are sums of per-rank
+        # accumulators; the restart file holds only their total (given to rank
+        # 0), so after the restart it is summed in another order: last-digit
+        # differences there (measured 1 in 1e-15), every other column exact
+        cols = la[0].split()
+        ta = [s.split() for s in la[k:]]
+        tb = [s.split() for s in lb[1:]]
+        assert len(ta) == len(tb)
+        kd = [cols.index("f_floor[3]"), cols.index("f_bump[3]")]
+        for ra, rb in zip(ta, tb):
+            assert [v for i, v in enumerate(ra) if i not in kd] == \
+                [v for i, v in enumerate(rb) if i not in kd]
+            for i in kd:
+                assert float(rb[i]) == pytest.approx(float(ra[i]), rel=1e-13)
+    # friction history matters here: sticking contacts carry tangential spring energy
+    assert float(la[-1].split()[5]) > 0.0
+
+
+def test_moving_plane_restart(tmp_path):
+    """A lid moving down at 0.8 m/s from y = 4 over the settling pile (friction
+    on), restarted at step 2000 (t = 1 s, lid at 3.2, not yet touching: the
+    top disc reaches y = 3.05): the plane's time origin is restart data, so
+    the restarted run continues digit for digit, with the lid pressing on the
+    pile by the end (lid at 2.4).  A lid whose clock restarted would be back
+    at 4.0 and end at 3.2, above the pile: no contact at the end."""
+    _pile_data(tmp_path / "pile.data")
+    lid = (f"fix lid all icedem/wall ks {KS} gamma 10.0 friction {MU} {KT} yplane NULL 4.0 "
+           "move 0 -0.8\n")
+    head = _pile_deck("pile.data").replace("thermo_modify format float %.10g",
+                                           "thermo_modify format float %20.15g")
+    head = head.replace("neigh_modify every 1 delay 0 check yes",
+                        "neigh_modify every 20 delay 0 check no")
+    head = head.replace("fix_modify floor energy yes\n", "fix_modify floor energy yes\n" + lid)
+    head = head.replace("f_bump[6]\n", "f_bump[6] f_lid[2] f_lid[6]\n")
     tail = head.split("fix nve all icedem/nve\n", 1)[1]
     _, out_a = run_lmp(head + "run 4000\n", tmp_path, name="in.A", timeout=300)
     run_lmp(head + "run 2000\nwrite_restart mid.rst\n", tmp_path, name="in.B1", timeout=300)
@@ -388,8 +440,80 @@ def test_restart_continues_friction_history(tmp_path):
     la, lb = thermo_lines(out_a), thermo_lines(out_b2)
     k = la.index(next(s for s in la if s.split()[0] == "2000"))
     assert lb[1:] == la[k:], "thermo after restart differs from the continuous run"
-    # friction history matters here: sticking contacts carry tangential spring energy
-    assert float(la[-1].split()[5]) > 0.0
+    cols = la[0].split()
+    mid = [float(v) for v in la[k].split()]
+    end = [float(v) for v in la[-1].split()]
+    assert mid[cols.index("f_lid[6]")] == 0.0          # untouched at the restart
+    assert end[cols.index("f_lid[6]")] >= 1.0          # pressing at the end
+    assert end[cols.index("f_lid[2]")] > 1.0           # discs push the lid up
+
+
+def test_minimize_with_wall(tmp_path):
+    """Discs pushed into a floor and a region wall by 20 % of their radius
+    (and into each other): `minimize` uses the wall forces (min_post_force)
+    and the wall energy (fix_modify energy yes), and removes the overlaps:
+    wall energy from 0.5 ks eps^2 per disc to < 1e-8 of it (measured: 0),
+    with no crash when the walls have friction."""
+    x = [[-2.0, 0.4], [-1.15, 0.4], [1.0, 0.4], [3.0, 0.45]]     # post at x = 3.9
+    L = _open(tmp_path, x, box=(-5.0, 5.0, 0.0, 10.0))
+    try:
+        L.commands_string(f"""pair_style icedem/contact
+pair_coeff * * {KS} 1.0
+region post cylinder z 3.9 0.45 0.5 INF INF side out
+fix w all icedem/wall ks {KS} gamma 10.0 friction {MU} {KT} yplane 0.0 NULL
+fix p all icedem/wall ks {KS} gamma 10.0 friction {MU} {KT} region post
+fix_modify w energy yes
+fix_modify p energy yes
+thermo_style custom step pe f_w f_p epair
+run 0
+""")
+        e0 = L.get_thermo("pe")
+        ew0 = _fscalar(L, "w")
+        # 1/2 ks eps^2, eps = overlap / r: 0.2 for three discs, 0.1 for the fourth
+        assert ew0 == pytest.approx(0.5 * KS * (3 * 0.2 ** 2 + 0.1 ** 2), rel=1e-12)
+        assert _fscalar(L, "p") == pytest.approx(0.5 * KS * 0.2 ** 2, rel=1e-12)
+        assert L.get_thermo("epair") > 0.0
+        # the default quadratic line search stops at once on this piecewise
+        # linear force law ("quadratic factors are zero", 3 % of the energy
+        # left, measured); backtracking takes it to zero
+        L.command("min_style cg")
+        L.command("min_modify line backtrack")
+        L.command("minimize 0.0 1.0e-12 2000 20000")
+        e1 = L.get_thermo("pe")
+        assert e1 < 1e-8 * e0
+        assert _fscalar(L, "w") < 1e-8 * ew0 and _fscalar(L, "p") < 1e-8 * ew0
+        y = _atoms(L, "x")[:, 1]
+        assert np.all(y >= R * (1 - 1e-4))        # lifted off to touching
+    finally:
+        L.close()
+
+
+def test_rotating_region_drags_disc(tmp_path):
+    """A drum (region cylinder, radius RD = 2, rotating about its axis at
+    OMEGA = 2 rad/s through region ... rotate v_theta) with a disc pressed on
+    its outer surface; the disc's centre is held (fix setforce 0), only its
+    spin is free.  Friction accelerates the spin until the contact sticks:
+    then the disc's surface moves with the drum surface, w r = -OMEGA RD
+    (counter-rotating gears), within 1 %.  A wall that ignored the region's
+    rotation would leave the disc at rest (w = 0)."""
+    RD, OMEGA = 2.0, 2.0
+    delta = 0.02
+    L = _open(tmp_path, [[0.0, RD + R - delta]], box=(-5.0, 5.0, -5.0, 5.0))
+    try:
+        L.commands_string(f"""variable theta equal {OMEGA}*step*dt
+region drum cylinder z 0.0 0.0 {RD} INF INF side out rotate v_theta 0 0 0 0 0 1
+fix w all icedem/wall ks {KS} gamma 10.0 friction {MU} {KT} {GT} region drum
+fix hold all setforce 0.0 0.0 NULL
+run 20000
+""")
+        w = _atoms(L, "omega", 3)[0, 2]
+        vdrum = OMEGA * RD
+        print("disc surface speed", w * R, "drum surface speed", vdrum)
+        assert w * R == pytest.approx(-vdrum, rel=0.01)
+        # the centre did not move, the overlap is still delta
+        np.testing.assert_allclose(_atoms(L, "x")[0], [0.0, RD + R - delta], atol=1e-12)
+    finally:
+        L.close()
 
 
 # ---- errors ------------------------------------------------------------------------
