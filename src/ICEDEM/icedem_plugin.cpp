@@ -13,6 +13,8 @@
 #include "compute_icedem_beams.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_nve.h"
+#include "icedem_beam_state.h"
+#include "icedem_create_beams.h"
 #include "pair_icedem_contact.h"
 
 #ifndef ICEDEM_LAMMPS_VERSION
@@ -99,4 +101,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                            " beam counts: broken, broken this step, present");
   r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
                              "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
+  r.v1<IcedemCreateBeams>("command", "icedem/create_beams",
+                          "ICEDEM " ICEDEM_VERSION " Delaunay beams with the C rule (Eq. 7)");
+  r.v1<IcedemWriteBeams>("command", "icedem/write_beams",
+                         "ICEDEM " ICEDEM_VERSION " write the beam reference state to a file");
+  r.v1<IcedemReadBeams>("command", "icedem/read_beams",
+                        "ICEDEM " ICEDEM_VERSION " read the beam reference state from a file");
 }
