@@ -21,6 +21,8 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <utility>
 
@@ -35,7 +37,7 @@ static const char HISTORY_ID[] = "ICEDEM_BEAM_HISTORY";
 BondIcedemBeam::BondIcedemBeam(LAMMPS *lmp) :
     Bond(lmp), ks(nullptr), kb(nullptr), smu(nullptr), bmu(nullptr), ecrit(nullptr),
     coeffs(nullptr), lmax_type(nullptr), damped(false), criterion(BREAK_ENERGY),
-    threshold(nullptr), history(nullptr)
+    threshold(nullptr), history(nullptr), repair_off(false), nrepaired(0)
 {
   partial_flag = 1;
   writedata = 1;
@@ -86,7 +88,7 @@ void BondIcedemBeam::allocate()
 
 /* ---------------------------------------------------------------------- */
 
-// bond_style icedem/beam [break energy|strain|no]
+// bond_style icedem/beam [break energy|strain|stress|no]
 
 void BondIcedemBeam::settings(int narg, char **arg)
 {
@@ -95,12 +97,14 @@ void BondIcedemBeam::settings(int narg, char **arg)
   while (iarg < narg) {
     if (strcmp(arg[iarg], "break") == 0) {
       if (iarg + 1 >= narg)
-        error->all(FLERR, "bond_style icedem/beam: keyword break needs energy, strain or no");
+        error->all(FLERR,
+                   "bond_style icedem/beam: keyword break needs energy, strain, stress or no");
       if (strcmp(arg[iarg + 1], "energy") == 0) criterion = BREAK_ENERGY;
       else if (strcmp(arg[iarg + 1], "strain") == 0) criterion = BREAK_STRAIN;
+      else if (strcmp(arg[iarg + 1], "stress") == 0) criterion = BREAK_STRESS;
       else if (strcmp(arg[iarg + 1], "no") == 0) criterion = BREAK_NONE;
       else
-        error->all(FLERR, "bond_style icedem/beam: break {} unknown (use energy, strain or no)",
+        error->all(FLERR, "bond_style icedem/beam: break {} unknown (use energy, strain, stress or no)",
                    arg[iarg + 1]);
       iarg += 2;
     } else {
@@ -137,8 +141,8 @@ void BondIcedemBeam::coeff(int narg, char **arg)
     error->all(FLERR, "bond_coeff icedem/beam: bending damping b_mu must be >= 0 (got {})",
                bmu_one);
   if (!(ec_one > 0.0))
-    error->all(FLERR, "bond_coeff icedem/beam: breaking threshold (E_c, or strain with break "
-                      "strain) must be > 0 (got {})", ec_one);
+    error->all(FLERR, "bond_coeff icedem/beam: breaking threshold (E_c, or strain or stress "
+                      "with break strain|stress) must be > 0 (got {})", ec_one);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -190,7 +194,20 @@ void BondIcedemBeam::init_style()
   for (int t = 1; t <= atom->nbondtypes; t++) {
     coeffs[t] = {ks[t], kb[t], smu[t], bmu[t]};
     if (smu[t] > 0.0 || bmu[t] > 0.0) damped = true;
-    threshold[t] = (criterion == BREAK_NONE) ? INFINITY : ecrit[t];
+    threshold[t] = (criterion == BREAK_NONE) ? 1.0 : ecrit[t];
+  }
+
+  // testing only (doc: "Testing knobs"): ICEDEM_TEST_PERTURB_THRESHOLD="RANK REL"
+  // scales the thresholds on one MPI rank by (1 + REL), so the two copies of a
+  // beam across a rank boundary can disagree; ICEDEM_TEST_NO_REPAIR=1 turns the
+  // agreement repair off.  Neither is meant for production runs.
+  repair_off = false;
+  if (const char *s = getenv("ICEDEM_TEST_NO_REPAIR")) repair_off = (atoi(s) != 0);
+  if (const char *s = getenv("ICEDEM_TEST_PERTURB_THRESHOLD")) {
+    int rank = -1;
+    double rel = 0.0;
+    if (sscanf(s, "%d %lg", &rank, &rel) == 2 && rank == comm->me && criterion != BREAK_NONE)
+      for (int t = 1; t <= atom->nbondtypes; t++) threshold[t] *= 1.0 + rel;
   }
 
   history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
@@ -216,18 +233,41 @@ void BondIcedemBeam::init_style()
 void BondIcedemBeam::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  if (evflag) {
-    if (damped) eval<1, true>();
-    else eval<1, false>();
-  } else {
-    if (damped) eval<0, true>();
-    else eval<0, false>();
+#define ICEDEM_EVAL(C)                                     \
+  if (evflag) {                                            \
+    if (damped) eval<1, true, C>();                        \
+    else eval<1, false, C>();                              \
+  } else {                                                 \
+    if (damped) eval<0, true, C>();                        \
+    else eval<0, false, C>();                              \
   }
+  switch (criterion) {
+    case BREAK_ENERGY: ICEDEM_EVAL(BREAK_ENERGY); break;
+    case BREAK_STRAIN: ICEDEM_EVAL(BREAK_STRAIN); break;
+    case BREAK_STRESS: ICEDEM_EVAL(BREAK_STRESS); break;
+    default: ICEDEM_EVAL(BREAK_NONE); break;
+  }
+#undef ICEDEM_EVAL
+
+  // rank agreement: with newton_bond off each rank decides on its own copy of
+  // a beam; a break that involved a ghost end is made known to all ranks, and
+  // a rank whose copy survived breaks it too (one int reduced per step)
+  if (criterion != BREAK_NONE && comm->nprocs > 1 && !repair_off) {
+    int nmine = (int) ghostbreaks.size(), nall = 0;
+    MPI_Allreduce(&nmine, &nall, 1, MPI_INT, MPI_SUM, world);
+    if (nall) repair();
+  }
+  ghostbreaks.clear();
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   the force loop.  CRIT picks the quantity compared with the threshold;
+   one compare per beam catches breaking, blow-up (|strain| > 1 with break
+   no) and non-finite values alike (a NaN fails the <= test); the 0 * E term
+   makes a non-finite end rotation reach the test under every criterion.
+------------------------------------------------------------------------- */
 
-template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
+template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -241,7 +281,6 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
   const int nbondlist = neighbor->nbondlist;
   double *bref = history->bref;
   const double *thresh = threshold;
-  const bool strain = (criterion == BREAK_STRAIN);
   BeamResult r;
 
   for (int n = 0; n < nbondlist; n++) {
@@ -261,9 +300,21 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
     const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
     ICEDEM::beam_force<DAMP>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2], r);
 
+    double measure;
+    if (CRIT == BREAK_ENERGY) measure = r.energy;
+    else if (CRIT == BREAK_STRAIN) measure = r.eps + 0.0 * r.energy;
+    else if (CRIT == BREAK_STRESS) {
+      const double l0 = ref[ICEDEM::REF_L0];
+      const double ta = std::fabs(r.tha), tb = std::fabs(r.thb);
+      const double th = (ta > tb) ? ta : tb;
+      measure = (coeffs[type].ks * r.eps + 6.0 * coeffs[type].kb * th) / (l0 * l0) +
+          0.0 * r.energy;
+    } else
+      measure = std::fabs(r.eps) + 0.0 * r.energy;
+
     // brittle breaking: a beam beyond its threshold breaks and exerts no force
-    if ((strain ? r.eps : r.energy) > thresh[type]) {
-      history->break_beam(n, a, b);
+    if (!(measure <= thresh[type])) {
+      over_threshold(n, a, b, type, r, d);
       continue;
     }
 
@@ -278,6 +329,128 @@ template <int EVFLAG, bool DAMP> void BondIcedemBeam::eval()
       torque[b][2] += r.tb;
     }
     if (EVFLAG) tally(a, b, nlocal, r.energy, r.fa, d);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   a beam failed the threshold test: stop on non-finite values or (break
+   no) a blow-up, else break it.  Kept out of line: the force loop only
+   pays for it when something happens.
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::over_threshold(int n, int a, int b, int type, const BeamResult &r,
+                                    const Vec2 &d)
+{
+  const tagint *tag = atom->tag;
+  if (!std::isfinite(r.eps) || !std::isfinite(r.tha) || !std::isfinite(r.thb) ||
+      !std::isfinite(r.energy))
+    error->one(FLERR,
+               "bond_style icedem/beam: beam between atoms {} and {} has non-finite strain {} or "
+               "end rotations {} {} at step {}: the run blew up (time step too large?)",
+               tag[a], tag[b], r.eps, r.tha, r.thb, update->ntimestep);
+  if (criterion == BREAK_NONE)
+    error->one(FLERR,
+               "bond_style icedem/beam: beam between atoms {} and {} has strain {:.6g} (|strain| "
+               "> 1) at step {} with break no: the run is unstable (time step too large?)",
+               tag[a], tag[b], r.eps, update->ntimestep);
+  if (a >= atom->nlocal || b >= atom->nlocal) {
+    ghostbreaks.push_back(tag[a]);
+    ghostbreaks.push_back(tag[b]);
+  }
+  break_one(n, a, b, type, r, d);
+}
+
+/* ----------------------------------------------------------------------
+   turn the beam off; the rank owning the lower-ID atom records the event
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::break_one(int n, int a, int b, int type, const BeamResult &r,
+                               const Vec2 &d)
+{
+  if (!history->break_beam(n, a, b) || !history->events_wanted) return;
+  const int ia = (a < atom->nlocal) ? a : atom->map(atom->tag[a]);
+  double **x = atom->x;
+  IcedemBreakEvent ev;
+  ev.step = update->ntimestep;
+  ev.id1 = atom->tag[a];
+  ev.id2 = atom->tag[b];
+  ev.x = x[ia][0] + 0.5 * d.x();
+  ev.y = x[ia][1] + 0.5 * d.y();
+  ev.energy = r.energy;
+  const double eaxial = 0.5 * ks[type] * r.eps * r.eps;
+  const double ebend = 0.5 * kb[type] * (r.tha * r.tha + r.thb * r.thb);
+  ev.mode = 3;
+  if (eaxial >= ebend && r.eps > 0.0) ev.mode = 1;
+  else if (eaxial >= ebend && r.eps < 0.0) ev.mode = 2;
+  history->events.push_back(ev);
+}
+
+/* ----------------------------------------------------------------------
+   repair (after all beam forces of the step): gather the (low, high) IDs of
+   every break that involved a ghost end; a rank whose copy of such a beam is
+   still active breaks it too and takes back the force, torque, energy and
+   virial that copy gave its owned atoms in this step, so that both copies
+   stopped acting in the same step and no beam survives on one atom only
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::repair()
+{
+  const int nprocs = comm->nprocs;
+  gcounts.resize(nprocs);
+  gdispls.resize(nprocs);
+  int nmine = (int) ghostbreaks.size();
+  MPI_Allgather(&nmine, 1, MPI_INT, gcounts.data(), 1, MPI_INT, world);
+  int total = 0;
+  for (int p = 0; p < nprocs; p++) {
+    gdispls[p] = total;
+    total += gcounts[p];
+  }
+  allbreaks.resize(total);
+  MPI_Allgatherv(ghostbreaks.data(), nmine, MPI_LMP_TAGINT, allbreaks.data(), gcounts.data(),
+                 gdispls.data(), MPI_LMP_TAGINT, world);
+
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  double **omega = atom->omega, **torque = atom->torque, **quat = atom->quat;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  BeamResult r;
+  for (int k = 0; k + 1 < total; k += 2) {
+    const tagint ids[2] = {allbreaks[k], allbreaks[k + 1]};
+    for (int e = 0; e < 2; e++) {
+      const int i = atom->map(ids[e]);
+      if (i < 0 || i >= nlocal) continue;
+      for (int n = history->first_entry(i); n < nbondlist && bondlist[n][0] == i; n++) {
+        const int type = bondlist[n][2];
+        if (type <= 0 || tag[bondlist[n][1]] != ids[1 - e]) continue;
+        int a = bondlist[n][0], b = bondlist[n][1];
+        if (tag[a] > tag[b]) std::swap(a, b);
+        const double *ref = history->bref + (bigint) n * ICEDEM::REF_SIZE;
+        const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
+        const Vec2 dv(v[b][0] - v[a][0], v[b][1] - v[a][1]);
+        const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
+        const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
+        if (damped)
+          ICEDEM::beam_force<true>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2], r);
+        else
+          ICEDEM::beam_force<false>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2],
+                                    r);
+        if (a < nlocal) {
+          f[a][0] -= r.fa.x();
+          f[a][1] -= r.fa.y();
+          torque[a][2] -= r.ta;
+        }
+        if (b < nlocal) {
+          f[b][0] += r.fa.x();
+          f[b][1] += r.fa.y();
+          torque[b][2] -= r.tb;
+        }
+        if (evflag) tally(a, b, nlocal, -r.energy, -r.fa, d);
+        break_one(n, a, b, type, r, d);
+        nrepaired++;
+      }
+    }
   }
 }
 

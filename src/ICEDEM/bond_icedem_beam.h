@@ -15,6 +15,8 @@ BondStyle(icedem/beam,BondIcedemBeam);
 #include "bond.h"
 #include "icedem_kernel.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixIcedemBeamHistory;
@@ -39,13 +41,24 @@ class BondIcedemBeam : public Bond {
   ICEDEM::BeamCoeff *coeffs;    // per type, packed for the force loop
   double *lmax_type;            // longest reference length per type (for comm)
   bool damped;                  // any type with damping > 0
-  enum Criterion { BREAK_NONE, BREAK_ENERGY, BREAK_STRAIN };
+  enum Criterion { BREAK_NONE, BREAK_ENERGY, BREAK_STRAIN, BREAK_STRESS };
   int criterion;                // what the 5th coefficient (threshold) limits
-  double *threshold;            // per type: energy or strain at which a beam breaks
+  double *threshold;            // per type: energy, strain or stress at which a beam
+                                // breaks; with break no: the |strain| blow-up limit 1
   FixIcedemBeamHistory *history;
+  std::vector<tagint> ghostbreaks;    // (low, high) IDs of this step's breaks with a ghost end
+  std::vector<tagint> allbreaks;      // the same, gathered from all ranks (repair)
+  std::vector<int> gcounts, gdispls;
+  bool repair_off;                    // testing only: ICEDEM_TEST_NO_REPAIR
+  bigint nrepaired;                   // copies broken by the repair on this rank
 
   void allocate();
-  template <int EVFLAG, bool DAMP> void eval();
+  template <int EVFLAG, bool DAMP, int CRIT> void eval();
+  void over_threshold(int n, int a, int b, int type, const ICEDEM::BeamResult &r,
+                      const ICEDEM::Vec2 &d);
+  void break_one(int n, int a, int b, int type, const ICEDEM::BeamResult &r,
+                 const ICEDEM::Vec2 &d);
+  void repair();
   void set_reference(int n, int i1, int i2, int a, int b, double *ref);
   void tally(int a, int b, int nlocal, double ebond, const ICEDEM::Vec2 &fa,
              const ICEDEM::Vec2 &d);

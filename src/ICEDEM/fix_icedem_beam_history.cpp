@@ -28,7 +28,7 @@ static_assert(FixIcedemBeamHistory::NHIST == 1 + ICEDEM::REF_SIZE, "history layo
 /* ---------------------------------------------------------------------- */
 
 FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bref(nullptr), maxbondlist(0),
+    Fix(lmp, narg, arg), events_wanted(0), hist(nullptr), bslot(nullptr), bref(nullptr), maxbondlist(0),
     firstentry(nullptr), maxfirst(0), nbroken_total(0),
     nbroken_step(0), laststep(-1), nbroken_pending(0)
 {
@@ -302,7 +302,7 @@ double FixIcedemBeamHistory::memory_usage()
    slot indices of the current bond list stay valid until then.
 ------------------------------------------------------------------------- */
 
-void FixIcedemBeamHistory::break_beam(int n, int a, int b)
+bool FixIcedemBeamHistory::break_beam(int n, int a, int b)
 {
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
@@ -313,15 +313,24 @@ void FixIcedemBeamHistory::break_beam(int n, int a, int b)
     laststep = update->ntimestep;
     nbroken_step = 0;
   }
-  if (a < nlocal) {
+  // an end that is a ghost here may be the periodic image of an owned atom
+  // (both atoms owned, beam through a periodic boundary): use the owned copy
+  int ends[2] = {a, b};
+  for (int e = 0; e < 2; e++)
+    if (ends[e] >= nlocal) {
+      const int i = atom->map(tag[ends[e]]);
+      ends[e] = (i >= 0 && i < nlocal) ? i : -1;
+    }
+  const bool low_owned = ends[0] >= 0;
+  if (low_owned) {
     nbroken_total++;    // counted by the rank that owns the lower-ID atom
     nbroken_step++;
   }
-  const int ends[2] = {a, b};
+  const tagint tags[2] = {tag[a], tag[b]};
   for (int e = 0; e < 2; e++) {
     const int i = ends[e];
-    if (i >= nlocal) continue;
-    const tagint partner = tag[ends[1 - e]];
+    if (i < 0) continue;
+    const tagint partner = tags[1 - e];
     for (int m = 0; m < atom->num_bond[i]; m++)
       if (atom->bond_atom[i][m] == partner && atom->bond_type[i][m] > 0) {
         atom->bond_type[i][m] = 0;
@@ -334,6 +343,7 @@ void FixIcedemBeamHistory::break_beam(int n, int a, int b)
     remove_special(i, partner);
     clear_special_bits(i, partner);
   }
+  return low_owned;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -14,7 +14,18 @@ FixStyle(ICEDEM_BEAM_HISTORY,FixIcedemBeamHistory);
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
+
+// one broken beam, as reported by compute icedem/breaks
+struct IcedemBreakEvent {
+  bigint step;
+  tagint id1, id2;    // lower, higher atom ID
+  double x, y;        // midpoint of the beam
+  double energy;      // elastic energy at break
+  int mode;           // 1 tension, 2 compression, 3 bending
+};
 
 // Internal fix created by bond_style icedem/beam.  It stores the reference
 // state of every beam per atom and per bond slot (same order as
@@ -66,8 +77,18 @@ class FixIcedemBeamHistory : public Fix {
   void share_reference(int owner, int m, int partner);
   // break the beam of bondlist entry n between local/ghost atoms a and b
   // (a = lower ID): turn it off in the bond list and in both owned atoms,
-  // make the pair a contact from the next step on
-  void break_beam(int n, int a, int b);
+  // make the pair a contact from the next step on.  Either end may be a
+  // ghost image of an owned atom.  Returns true on the rank that owns the
+  // lower-ID atom (where the break is counted and its event recorded).
+  bool break_beam(int n, int a, int b);
+  // first bond-list entry of owned atom i (entries with bondlist[k][0] == i follow)
+  int first_entry(int i) const { return firstentry[i]; }
+
+  // break events since compute icedem/breaks last took them (only recorded
+  // while such a compute exists: events_wanted is set by its init() and
+  // cleared by its destructor)
+  std::vector<IcedemBreakEvent> events;
+  int events_wanted;
 
   double **hist;    // per atom: nslot * NHIST values
   int *bslot;       // per bondlist entry: slot index in the owning atom

@@ -11,6 +11,7 @@
 
 #include "bond_icedem_beam.h"
 #include "compute_icedem_beams.h"
+#include "compute_icedem_breaks.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_nve.h"
 #include "pair_icedem_contact.h"
@@ -97,6 +98,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   r.v2<ComputeIcedemBeams>("compute", "icedem/beams",
                            "ICEDEM " ICEDEM_VERSION
                            " beam counts: broken, broken this step, present");
+  r.v2<ComputeIcedemBreaks>("compute", "icedem/breaks",
+                            "ICEDEM " ICEDEM_VERSION
+                            " break events (step, IDs, position, energy, mode) as local data");
   r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
                              "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
 }
