@@ -174,3 +174,116 @@ def test_restart_in_mid_fracture(tmp_path):
     tail_second = [s for s in thermo_lines(second) if not s.startswith("Step")]
     # steps 100 .. 200 of the continuous run equal the restarted run
     assert tail_full[5:] == tail_second
+
+
+def test_bar_pulled_apart_two_fragments_then_contact(tmp_path):
+    """A 10 x 3 bar whose beams across its middle are weak (type 2): pulled apart at
+    both ends it breaks there only; compute fragment/atom finds exactly 2 fragments
+    (the halves).  The halves are then pushed back into overlap: every overlapping
+    pair across the crack (formerly bonded) repels with the contact law
+    kc (R - l) / R^2 of pair_style icedem/contact, no bonded pair appears as a contact,
+    and set free the halves fly apart with zero total momentum."""
+    from lattice_gen import tri_lattice
+    x, radius, bonds, _ = tri_lattice(10, 3, seed=3)
+    xmid = 0.5 * (x[:, 0].min() + x[:, 0].max())
+    left = x[:, 0] < xmid
+    btypes = [2 if left[i - 1] != left[j - 1] else 1 for i, j in bonds]
+    ncross = btypes.count(2)
+    write_data(tmp_path / "data.bar", x, radius, bonds=bonds, bond_types=btypes, nbondtypes=2,
+               box=(-4, 16, -4, 6))
+    KC = 300.0
+    L = lammps()
+    L.command(f"shell cd {tmp_path}")
+    L.commands_string(deck_header(cutoff=3.0, boundary="f f p") + f"""read_data data.bar
+set group all density/disc 1.0
+pair_style icedem/contact
+pair_coeff * * {KC} 0.0
+bond_style icedem/beam
+bond_coeff 1 100.0 10.0 0.5 0.05 1.0e9
+bond_coeff 2 100.0 10.0 0.5 0.05 0.005
+neighbor 0.3 bin
+neigh_modify every 1 delay 0 check yes
+region lg block INF 0.8 INF INF INF INF
+region rg block 8.7 INF INF INF INF INF
+group lg region lg
+group rg region rg
+group grips union lg rg
+group free subtract all grips
+fix m1 lg move linear -0.1 0.0 0.0
+fix m2 rg move linear 0.1 0.0 0.0
+fix 1 free icedem/nve
+compute beams all icedem/beams
+compute frag all fragment/atom
+timestep 0.005
+run 600
+run 0 post no
+""")
+    broken = L.numpy.extract_compute("beams", 0, 1)
+    assert broken[0] == ncross and broken[2] == len(bonds) - ncross
+    frag = L.numpy.extract_compute("frag", 1, 1).astype(int)
+    ids = L.numpy.extract_atom("id")
+    fr = dict(zip(ids, frag))
+    n = len(x)
+    assert len(set(frag)) == 2
+    assert {fr[k + 1] for k in range(n) if left[k]} == {1}
+    assert len({fr[k + 1] for k in range(n) if not left[k]}) == 1
+
+    # push the halves back: the right half moves -x until the deepest cross pair
+    # overlaps by 3 % of R (bisection on the shift)
+    pos = L.numpy.extract_atom("x")[:, :2].copy()
+    byid = {int(t): pos[k] for k, t in enumerate(ids)}
+    pairs = [(i, j) for (i, j), t in zip(bonds, btypes) if t == 2]
+
+    def min_gap(s):
+        g = []
+        for i, j in pairs:
+            a, b = byid[i].copy(), byid[j].copy()
+            (a if not left[i - 1] else b)[0] -= s
+            R = radius[i - 1] + radius[j - 1]
+            g.append((np.hypot(*(b - a)) - R) / R)
+        return min(g)
+    lo, hi = 0.0, 2.0
+    assert min_gap(lo) > 0 > min_gap(hi)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if min_gap(mid) > -0.03 else (lo, mid)
+    L.commands_string(f"""unfix m1
+unfix m2
+unfix 1
+velocity all set 0.0 0.0 0.0
+group rhalf variable vr
+""".replace("group rhalf variable vr", "variable vr atom c_frag!=1\ngroup rhalf variable vr") +
+        f"""displace_atoms rhalf move {-lo!r} 0.0 0.0
+compute pl all pair/local dist force
+compute pa all property/local patom1 patom2
+run 0 post no
+""")
+    pl = L.numpy.extract_compute("pl", 2, 2)
+    pa = L.numpy.extract_compute("pa", 2, 2).astype(int)
+    xs = {int(t): L.numpy.extract_atom("x")[k, :2].copy() for k, t in enumerate(ids)}
+    expect = {}
+    for i, j in pairs:
+        R = radius[i - 1] + radius[j - 1]
+        l = np.hypot(*(xs[j] - xs[i]))
+        if l < R:
+            expect[(i, j)] = KC * (R - l) / R**2       # kc |eps| / R, eps = (l - R) / R
+    assert len(expect) >= 1
+    # pair/local lists every neighbour pair; bonded ones (special lj 0) have force 0
+    got = {tuple(sorted(p)): f for p, f in zip(map(tuple, pa), pl[:, 1]) if f != 0.0}
+    assert set(got) == set(expect)           # only the broken pairs, no bonded one
+    for p, f in expect.items():
+        np.testing.assert_allclose(got[p], f, rtol=1e-9)
+    deepest = min(expect, key=lambda p: np.hypot(*(xs[p[1]] - xs[p[0]])) /
+                  (radius[p[0] - 1] + radius[p[1] - 1]))
+    R = radius[deepest[0] - 1] + radius[deepest[1] - 1]
+    np.testing.assert_allclose(got[deepest], KC * 0.03 / R, rtol=1e-6)
+
+    # set free: the contact pushes the halves apart, momentum stays zero
+    L.commands_string("""fix 1 all icedem/nve
+variable vl equal vcm(rhalf,x)
+variable va equal vcm(all,x)
+run 200 post no
+""")
+    assert L.extract_variable("vl", None, 0) > 1e-3
+    assert abs(L.extract_variable("va", None, 0)) < 1e-12
+    L.close()
