@@ -170,7 +170,10 @@ def test_events_dropped_after_invocation(tmp_path):
     """Events are handed out once: a dump every 50 steps shows the event in the
     first dump after the break only; a second compute icedem/breaks is refused."""
     _two(tmp_path)
-    deck = _ramp_deck("", 0.5 * KS * 0.0237**2).replace("dump e all local 1", "dump e all local 50")
+    x1, x2 = 4.5, -2.5 + 0.01 * (200 * 0.01)
+    e_ghost_first, e_other = (x2 - (x1 - 8.0)) - 1.0, ((x2 + 8.0) - x1) - 1.0
+    assert e_ghost_first > 0.0199999999999998 > e_other
+    deck = _ramp_deck("break strain", 0.0199999999999998).replace("dump e all local 1", "dump e all local 50")
     _, out = run_lmp(deck, tmp_path)
     text = (tmp_path / "dump.brk").read_text().split("ITEM: TIMESTEP")[1:]
     counts = {int(t.split()[0]): int(t.split("ITEM: NUMBER OF ENTRIES")[1].split()[0])
@@ -330,3 +333,38 @@ run 0 post no
         err = lammps_error(out)
         assert rc != 0 and err is not None, style
         assert "atoms 1 and 2" in err and "non-finite" in err and "time step too large?" in err
+
+
+def test_periodic_twin_entry_with_ghost_low_id_first(tmp_path):
+    """Two discs joined through a periodic boundary on one rank, the higher ID first in
+    the data file: the first bond-list entry has the lower-ID atom as a ghost image.
+    The two entries compute the strain from different images, which differ in the last
+    bit: at step 200 the ghost-first entry gives eps = 0.020000000000000018, the other
+    0.019999999999999574 (same float operations as fix move and the ghost shift).  With a
+    threshold in between, the beam must break at step 200 on both atoms at once (not
+    survive on atom 1 for a step), count once and give one event."""
+    write_data(tmp_path / "data.two", [[4.5, 0.0], [-2.5, 0.0]], [0.5, 0.5], bonds=[(1, 2)],
+               box=(-3, 5, -3, 3))
+    text = (tmp_path / "data.two").read_text().splitlines()
+    k = text.index("Atoms # bpm/sphere") + 2
+    text[k], text[k + 1] = text[k + 1], text[k]            # atom 2 gets local index 0
+    (tmp_path / "data.two").write_text("\n".join(text) + "\n")
+    x1, x2 = 4.5, -2.5 + 0.01 * (200 * 0.01)
+    e_ghost_first, e_other = (x2 - (x1 - 8.0)) - 1.0, ((x2 + 8.0) - x1) - 1.0
+    assert e_ghost_first > 0.0199999999999998 > e_other
+    deck = _ramp_deck("break strain", 0.0199999999999998).replace(
+        'boundary f f p', 'boundary p f p').replace(
+        "variable eps equal (x[2]-x[1]-1.0)/1.0", "variable eps equal (x[2]+8.0-x[1]-1.0)/1.0")
+    deck = deck.replace("thermo_style custom step v_eps ebond",
+                        "compute nb all property/atom nbonds\ncompute snb all reduce sum c_nb\n"
+                        "thermo_style custom step v_eps bonds c_snb ebond")
+    deck = deck.replace("run 400", "run 400\nrun 0 post no")
+    _, out = run_lmp(deck, tmp_path)
+    cols, rows = thermo(out)[-1]
+    assert rows[-1, cols.index("c_beams[1]")] == 1 and rows[-1, cols.index("c_beams[3]")] == 0
+    assert rows[-1, cols.index("Bonds")] == 0 and rows[-1, cols.index("c_snb")] == 0
+    ev = _events(tmp_path / "dump.brk")
+    assert ev.shape == (1, 7) and tuple(ev[0, [0, 1, 2, 6]]) == (200, 1, 2, 1)
+    cols1, rows1 = thermo(out)[0]
+    k = int(np.argmax(rows1[:, cols1.index("c_beams[1]")] > 0))
+    assert rows1[k, 0] == 200 and rows1[k, cols1.index("E_bond")] == 0.0
