@@ -170,10 +170,7 @@ def test_events_dropped_after_invocation(tmp_path):
     """Events are handed out once: a dump every 50 steps shows the event in the
     first dump after the break only; a second compute icedem/breaks is refused."""
     _two(tmp_path)
-    x1, x2 = 4.5, -2.5 + 0.01 * (200 * 0.01)
-    e_ghost_first, e_other = (x2 - (x1 - 8.0)) - 1.0, ((x2 + 8.0) - x1) - 1.0
-    assert e_ghost_first > 0.0199999999999998 > e_other
-    deck = _ramp_deck("break strain", 0.0199999999999998).replace("dump e all local 1", "dump e all local 50")
+    deck = _ramp_deck("", 0.5 * KS * 0.0237**2).replace("dump e all local 1", "dump e all local 50")
     _, out = run_lmp(deck, tmp_path)
     text = (tmp_path / "dump.brk").read_text().split("ITEM: TIMESTEP")[1:]
     counts = {int(t.split()[0]): int(t.split("ITEM: NUMBER OF ENTRIES")[1].split()[0])
