@@ -12,6 +12,7 @@
 #include "bond_icedem_beam.h"
 #include "compute_icedem_beams.h"
 #include "compute_icedem_dtcrit.h"
+#include "compute_icedem_breaks.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_buoyancy.h"
 #include "fix_icedem_contact_history.h"
@@ -114,6 +115,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   r.v2<FixIcedemCreep>("fix", "icedem/creep",
                        "ICEDEM " ICEDEM_VERSION
                        " viscous creep: stress-dependent beam breaking and re-creation");
+  r.v2<ComputeIcedemBreaks>("compute", "icedem/breaks",
+                            "ICEDEM " ICEDEM_VERSION
+                            " break events (step, IDs, position, energy, mode) as local data");
   r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
                              "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
   r.v2<FixIcedemContactHistory>("fix", "ICEDEM_CONTACT_HISTORY",
