@@ -13,6 +13,7 @@
 #include "memory.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 
 #include "icedem_kernel.h"
@@ -67,7 +68,7 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
 
 int FixIcedemBeamHistory::setmask()
 {
-  return PRE_EXCHANGE | PRE_NEIGHBOR | POST_NEIGHBOR | MIN_POST_NEIGHBOR;
+  return PRE_EXCHANGE | PRE_NEIGHBOR | POST_NEIGHBOR | MIN_POST_NEIGHBOR | END_OF_STEP;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -387,6 +388,37 @@ void FixIcedemBeamHistory::clear_special_bits(int i, tagint partner)
    before atoms migrate and the bond list is rebuilt: remove turned-off
    (type 0) beams from the owned atoms, history slots moved alike
 ------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Broken beams stay in the atoms' bond arrays (type 0) until the next
+   neighbour build.  A restart file or data file written before that would
+   carry them, and read_restart/read_data would put those pairs back into the
+   special lists (no contact between them).  So remove them right before a
+   restart file is written during a run (end_of_step of that step; the slots
+   of the current bond list are re-derived) and at the end of every run.
+   The condition depends only on the step, so every rank takes part in the
+   collective count of pre_exchange().
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::end_of_step()
+{
+  if (output->next_restart != update->ntimestep) return;
+  pre_exchange();
+  // slots may have moved: map the live bond-list entries to them again
+  int **bondlist = neighbor->bondlist;
+  const tagint *tag = atom->tag;
+  for (int n = 0; n < neighbor->nbondlist; n++) {
+    if (bondlist[n][2] <= 0) continue;
+    const int i = bondlist[n][0];
+    const int m = find_slot(i, tag[bondlist[n][1]]);
+    if (m >= 0) bslot[n] = m;
+  }
+}
+
+void FixIcedemBeamHistory::post_run()
+{
+  pre_exchange();
+}
 
 void FixIcedemBeamHistory::setup_pre_exchange()
 {

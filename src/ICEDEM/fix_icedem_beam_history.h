@@ -50,6 +50,8 @@ class FixIcedemBeamHistory : public Fix {
   void init() override;
   void pre_exchange() override;
   void setup_pre_exchange() override;
+  void end_of_step() override;
+  void post_run() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;

@@ -243,19 +243,6 @@ void FixIcedemCreep::setup(int /*vflag*/)
     next_reneighbor = -1;
 }
 
-/* ----------------------------------------------------------------------
-   beams broken since the last neighbour build stay in the atoms' bond
-   arrays as type 0 until the history fix removes them (pre_exchange).  A
-   restart file written now would carry them, and read_restart would put
-   those pairs back into the 1-2 special lists (no contact between them):
-   remove them at the end of every run.
-------------------------------------------------------------------------- */
-
-void FixIcedemCreep::post_run()
-{
-  if (history) history->pre_exchange();
-}
-
 /* ---------------------------------------------------------------------- */
 
 void FixIcedemCreep::end_of_step()
@@ -305,7 +292,6 @@ bigint FixIcedemCreep::creep_break()
   double **quat = atom->quat;
   const tagint *tag = atom->tag;
   const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
   const double *bref = history->bref;
@@ -343,10 +329,9 @@ bigint FixIcedemCreep::creep_break()
     const double u = uniform(seed, tag[a], tag[b], step, STREAM_BREAK);
     if (!(u < p)) continue;
 
-    // counted once: by the entry whose lower-ID atom is owned (a beam has
-    // exactly one such entry over all ranks, also a periodic twin pair)
-    if (a < nlocal) count++;
-    history->break_beam(n, a, b);
+    // counted once over all ranks: break_beam() reports true on the rank
+    // that owns the lower-ID atom (also when that end is a periodic image)
+    if (history->break_beam(n, a, b)) count++;
   }
   return count;
 }

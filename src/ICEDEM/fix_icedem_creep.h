@@ -40,7 +40,6 @@ class FixIcedemCreep : public Fix {
   void init() override;
   void init_list(int, class NeighList *) override;
   void setup(int) override;
-  void post_run() override;
   void end_of_step() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;

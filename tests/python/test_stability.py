@@ -274,8 +274,12 @@ timestep 0.01
 run 10
 """, tmp_path, check=False, timeout=TIMEOUT)
     assert rc != 0
-    assert "atom 1 has a non-finite" in out or "atom 2 has a non-finite" in out, out[-2000:]
-    assert UNSTABLE in out
+    # whichever guard sees it first stops the run: the beam (non-finite end
+    # rotations, at setup) or the integrator (non-finite step)
+    beam = "between atoms 1 and 2 has non-finite" in out and "time step too large?" in out
+    nve = ("atom 1 has a non-finite" in out or "atom 2 has a non-finite" in out) and UNSTABLE in out
+    assert beam or nve, out[-2000:]
+    assert "nan" not in "\n".join(l for l in out.splitlines() if l.strip()[:1].isdigit()).lower()
 
 
 # ---------------------------------------------------------- extremes ----------
