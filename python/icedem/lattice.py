@@ -11,6 +11,7 @@ import numpy as np
 from .moduli import c_C
 
 __all__ = ["coordination", "packing_fraction", "lattice_stats", "delaunay_beams",
+           "delaunay_beams_periodic", "PeriodicBeams", "random_disc_packing",
            "DelaunayBeams", "index_pairs"]
 
 
@@ -149,3 +150,150 @@ def _unique_pairs(e):
     if len(e) == 0:
         return e
     return np.unique(e, axis=0)
+
+
+# ---------------------------------------------------------------------------
+# periodic lattices (elastic moduli, P-wave tests)
+# ---------------------------------------------------------------------------
+
+@dataclass
+class PeriodicBeams:
+    """Result of ``delaunay_beams_periodic``.
+
+    pairs: (M, 2) accepted pairs (0-based indices or atom IDs, i < j);
+    shift: (M, 2) integer image of the second disc, so that the beam vector
+    is d = x[j] + shift * L - x[i] (it is also the minimum image);
+    edges, edge_shift: all periodic Delaunay edges before the C filter
+    (a periodic triangulation of N points has exactly 3 N edges).
+    """
+
+    pairs: np.ndarray
+    shift: np.ndarray
+    edges: np.ndarray
+    edge_shift: np.ndarray
+
+
+def delaunay_beams_periodic(x, r, C, box, ids=None):
+    """Delaunay + C rule (Eq. 7) for discs in a periodic orthogonal box.
+
+    box = (xlo, xhi, ylo, yhi).  The centres are wrapped into the box,
+    replicated 3 x 3, triangulated with scipy.spatial.Delaunay; the edges with
+    at least one end in the central cell are mapped back to (i, j, image).
+    An edge whose image is not the minimum image (box too small: shorter
+    than twice an edge) or a pair joined through two images is an error,
+    because LAMMPS computes bonds with the minimum image convention.
+    Cocircular ties are resolved by Qhull as in ``delaunay_beams`` (not
+    reported here; random packings have none).
+    """
+    from scipy.spatial import Delaunay
+
+    x = np.asarray(x, float)[:, :2]
+    r = np.asarray(r, float)
+    n = len(x)
+    if C < 1.0:
+        raise ValueError(f"delaunay_beams_periodic: C = {C} < 1 would not join touching discs")
+    if n < 3:
+        raise ValueError("delaunay_beams_periodic: needs at least 3 discs")
+    lo = np.array([box[0], box[2]], float)
+    L = np.array([box[1] - box[0], box[3] - box[2]], float)
+    xw = lo + np.mod(x - lo, L)
+    img = np.array([(a, b) for a in (-1, 0, 1) for b in (-1, 0, 1)], np.int64)
+    rep = np.concatenate([xw + k * L for k in img])
+    rid = np.tile(np.arange(n), len(img))
+    rimg = np.repeat(img, n, axis=0)
+    s = Delaunay(rep).simplices
+    e = np.vstack([s[:, [0, 1]], s[:, [1, 2]], s[:, [2, 0]]])
+    central = np.all(rimg[e] == 0, axis=2)
+    keep = central.any(axis=1)
+    e = e[keep]
+    # orient: put the central end first
+    swap = ~np.all(rimg[e[:, 0]] == 0, axis=1)
+    e[swap] = e[swap][:, ::-1]
+    i, j = rid[e[:, 0]], rid[e[:, 1]]
+    sh = rimg[e[:, 1]]
+    # canonical order i < j (i == j cannot happen with a box longer than an edge)
+    flip = i > j
+    i, j = np.where(flip, j, i), np.where(flip, i, j)
+    sh = np.where(flip[:, None], -sh, sh)
+    if np.any(i == j):
+        raise ValueError("delaunay_beams_periodic: a disc is joined to its own image; "
+                         "the box is too small")
+    # shift relative to the wrapped positions -> relative to the input positions
+    sh = sh + (np.floor((x[i] - lo) / L) - np.floor((x[j] - lo) / L)).astype(np.int64)
+    key = np.column_stack([i, j, sh])
+    key = np.unique(key, axis=0)
+    pij = key[:, :2]
+    if len(np.unique(pij, axis=0)) != len(pij):
+        raise ValueError("delaunay_beams_periodic: a pair is joined through two periodic "
+                         "images; the box is too small")
+    edges, eshift = pij, key[:, 2:]
+    d = x[edges[:, 1]] + eshift * L - x[edges[:, 0]]
+    if np.any(np.abs(d) >= 0.5 * L):
+        raise ValueError("delaunay_beams_periodic: an edge is longer than half the box; "
+                         "LAMMPS' minimum image would join another image")
+    dist = np.hypot(d[:, 0], d[:, 1])
+    ok = dist <= C * (r[edges[:, 0]] + r[edges[:, 1]])
+    pairs, shift = edges[ok], eshift[ok]
+    if ids is not None:
+        ids = np.asarray(ids, np.int64)
+        if np.any(np.diff(ids) <= 0):
+            raise ValueError("delaunay_beams_periodic: ids must be increasing")
+        pairs, edges = ids[pairs], ids[edges]
+    return PeriodicBeams(pairs, shift, edges, eshift)
+
+
+def random_disc_packing(n, dmin=0.5, dmax=2.0, phi=0.84, aspect=1.0, seed=1, steps=3000,
+                        distribution="uniform"):
+    """A periodic, relaxed random packing of n discs (2D).
+
+    Diameters uniform in [dmin, dmax] (``distribution="uniform"``, the
+    paper's default) are placed at random in a periodic box of aspect ratio
+    Lx/Ly = aspect sized for the packing fraction phi, then their overlaps
+    are relaxed by gradient descent on the harmonic overlap energy
+    sum (r_i + r_j - d_ij)^2 / 2 (FIRE-like inertia, fixed box).  Near or
+    above jamming (phi ~ 0.84 for this size range) the result is a
+    disordered, nearly touching packing with small residual overlaps.
+
+    Returns (x, radius, box) with box = (0, Lx, 0, Ly).  Deterministic for a
+    given seed.
+    """
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(seed)
+    if distribution != "uniform":
+        raise ValueError("random_disc_packing: only distribution='uniform' is implemented")
+    rad = 0.5 * rng.uniform(dmin, dmax, n)
+    area = np.pi * np.sum(rad ** 2) / phi
+    Ly = np.sqrt(area / aspect)
+    L = np.array([aspect * Ly, Ly])
+    x = rng.uniform(0, 1, (n, 2)) * L
+    v = np.zeros_like(x)
+    dt, alpha = 0.1, 0.1
+    cut = 2.0 * rad.max()
+    for _ in range(steps):
+        x = np.mod(x, L)
+        tree = cKDTree(x, boxsize=L)
+        p = tree.query_pairs(cut, output_type="ndarray")
+        d = x[p[:, 1]] - x[p[:, 0]]
+        d -= np.round(d / L) * L
+        dist = np.hypot(d[:, 0], d[:, 1])
+        ov = rad[p[:, 0]] + rad[p[:, 1]] - dist
+        m = ov > 0
+        if not np.any(m):
+            break
+        fp = (ov[m] / dist[m])[:, None] * d[m]
+        f = np.zeros_like(x)
+        np.add.at(f, p[m, 1], fp)
+        np.add.at(f, p[m, 0], -fp)
+        # FIRE-style: mix velocity towards the force, reset on uphill motion
+        pw = np.sum(f * v)
+        if pw < 0:
+            v[:] = 0.0
+        else:
+            fn, vn = np.linalg.norm(f), np.linalg.norm(v)
+            if fn > 0:
+                v = (1 - alpha) * v + alpha * vn * f / fn
+        v += dt * f
+        x = x + dt * v
+    x = np.mod(x, L)
+    return x, rad, (0.0, float(L[0]), 0.0, float(L[1]))
