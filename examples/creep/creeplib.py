@@ -1,0 +1,298 @@
+"""Glen's-law creep benchmark of fix icedem/creep: lattice, decks, runs, fits.
+
+Scene (see README.md): a block of discs, periodic in x, between a frozen
+bottom row (type 2) and a top row (type 3) that carries a constant total
+shear force F = tau * Lx (fix aveforce: the top row moves as one rigid
+platen in x and y, free to slide and to dilate).  The shear stress tau is
+therefore exact and constant; the shear strain is
+gamma = (x_cm(top) - x_cm(bottom) - initial) / H.
+
+Units are dimensionless: disc spacing a = 1, areal density 1, k_s = 100.
+Everything the scripts need is in this file (numpy, scipy, the icedem
+package and the lmp of this environment).
+"""
+
+import os
+import re
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from icedem.lattice import delaunay_beams
+from icedem.runtime import lmp_command
+
+# ----------------------------------------------------------------------------
+# parameters
+
+
+@dataclass
+class Params:
+    nx: int = 24                 # discs per row (periodic direction)
+    ny: int = 16                 # rows (first = frozen floor, last = loaded platen)
+    jitter: float = 0.08         # position noise (fraction of the spacing)
+    C: float = 1.2               # beam rule d <= C (r1 + r2)
+    seed: int = 1                # lattice seed
+    ks: float = 100.0
+    kb: float = 20.0
+    smu: float = 6.0             # axial beam damping (about half the critical value)
+    bmu: float = 0.5             # bending damping
+    gamma_n: float = 6.0         # contact normal damping
+    Ec: float = 0.005            # brittle threshold (energy): beam strain 1 %
+    nu0: float = 0.1             # creep prefactor
+    m: float = 1.0               # creep exponent of E/E_c
+    cnew: float = 1.2            # creation range factor (= C: recreate the lattice rule)
+    rate: float = 2.0            # creation rate
+    nevery: int = 10             # creep check interval
+    dt: float = 0.01
+    ramp: float = 20.0           # load ramp time
+    creep_seed: int = 4711
+    extra: dict = field(default_factory=dict)
+
+
+# ----------------------------------------------------------------------------
+# lattice
+
+
+def make_lattice(p: Params):
+    """Jittered triangular lattice, periodic in x.
+
+    Radii = half the distance to the nearest neighbour (minimum image in x),
+    so each disc touches its nearest neighbour and the sizes are polydisperse.
+    Beams: Delaunay edges (icedem.lattice.delaunay_beams on three copies of the
+    block side by side, so the periodic seam is triangulated like the
+    interior) with d <= C (r1 + r2).  Returns dict(x, r, types, bonds, box, Lx, H).
+    """
+    rng = np.random.default_rng(p.seed)
+    a, h = 1.0, np.sqrt(3.0) / 2.0
+    n = p.nx * p.ny
+    x = np.array([[(i + 0.5 * (j % 2)) * a, j * h] for j in range(p.ny) for i in range(p.nx)])
+    x += rng.uniform(-p.jitter, p.jitter, x.shape)
+    x[: p.nx, 1] = 0.0                               # flat floor and platen rows
+    x[-p.nx:, 1] = (p.ny - 1) * h
+    Lx = p.nx * a
+    tiles = np.concatenate([x + [s * Lx, 0.0] for s in (-1, 0, 1)])
+    # radii: half nearest-neighbour distance
+    d = np.linalg.norm(x[:, None, :] - tiles[None, :, :], axis=2)
+    d[d == 0.0] = np.inf
+    r = 0.5 * d.min(axis=1)
+    res = delaunay_beams(tiles, np.tile(r, 3), p.C)
+    pairs = set()
+    for i, j in np.asarray(res.pairs):
+        if n <= i < 2 * n or n <= j < 2 * n:        # an edge touching the middle copy
+            a_, b_ = i % n, j % n
+            if a_ != b_:
+                pairs.add((min(a_, b_), max(a_, b_)))
+    bonds = sorted(pairs)
+    types = np.ones(n, int)
+    types[: p.nx] = 2
+    types[-p.nx:] = 3
+    margin = 3.0
+    box = (-0.25 * a, Lx - 0.25 * a, -margin, (p.ny - 1) * h + margin)
+    x[:, 0] = (x[:, 0] - box[0]) % Lx + box[0]
+    return dict(x=x, r=r, types=types, bonds=bonds, box=box, Lx=float(Lx), H=float((p.ny - 1) * h))
+
+
+def write_data(path, lat, extra_bonds=8, extra_special=40):
+    x, r, types, bonds, box = lat["x"], lat["r"], lat["types"], lat["bonds"], lat["box"]
+    lines = ["ICEDEM creep block", "", f"{len(x)} atoms", f"{len(bonds)} bonds",
+             "3 atom types", "1 bond types",
+             f"{extra_bonds} extra bond per atom", f"{extra_special} extra special per atom", "",
+             f"{float(box[0])!r} {float(box[1])!r} xlo xhi", f"{float(box[2])!r} {float(box[3])!r} ylo yhi",
+             "-0.5 0.5 zlo zhi", "", "Atoms # bpm/sphere", ""]
+    for k in range(len(x)):
+        lines.append(f"{k + 1} 1 {types[k]} {float(2 * r[k])!r} 1.0 {float(x[k, 0])!r} {float(x[k, 1])!r} 0.0")
+    lines += ["", "Bonds", ""]
+    for b, (i, j) in enumerate(bonds):
+        lines.append(f"{b + 1} 1 {i + 1} {j + 1}")
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def coordination_max(lat):
+    z = np.zeros(len(lat["x"]), int)
+    for i, j in lat["bonds"]:
+        z[i] += 1
+        z[j] += 1
+    return int(z.max())
+
+
+# ----------------------------------------------------------------------------
+# decks
+
+HEADER = """dimension 2
+units si
+atom_style bpm/sphere
+boundary p f p
+newton on off
+comm_modify vel yes cutoff 3.0
+special_bonds lj 0 1 1 coul 1 1 1
+read_data data.lat
+set group all density/disc 1.0
+group bot type 2
+group top type 3
+group mobile subtract all bot
+variable ntop equal count(top)
+variable Lx equal lx
+variable H0 equal {H!r}
+pair_style icedem/contact
+pair_coeff * * {ks} {gamma_n}
+bond_style icedem/beam break energy
+bond_coeff 1 {ks} {kb} {smu} {bmu} {Ec}
+timestep {dt}
+fix nve mobile icedem/nve
+compute beams all icedem/beams
+run 0
+variable gx0 equal $(xcm(top,x)-xcm(bot,x):%.15g)
+"""
+
+
+def _fmt(p, lat, **kw):
+    d = dict(vars(p))
+    d.update(H=float(lat["H"]), **kw)
+    return d
+
+
+def creep_deck(p: Params, lat, tau, steps, thermo_every=200, maxbeams=None, gmax=0.05):
+    """Constant shear stress tau on the top platen (ramped over p.ramp)."""
+    if maxbeams is None:
+        maxbeams = coordination_max(lat)
+    creep = (f"fix creep all icedem/creep {p.nevery} seed {p.creep_seed} break {p.nu0} "
+             f"exponent {p.m}")
+    if p.rate > 0:
+        creep += f" create {p.cnew} {p.rate} maxbeams {maxbeams}"
+    deck = HEADER.format(**_fmt(p, lat)) + f"""
+variable tau equal {tau!r}
+variable ramp equal {p.ramp!r}
+variable fx equal v_tau*v_Lx/v_ntop*ternary(elapsed*dt<v_ramp,elapsed*dt/v_ramp,1.0)
+fix load top aveforce v_fx 0.0 NULL
+{creep}
+variable gamma equal (xcm(top,x)-xcm(bot,x)-v_gx0)/v_H0
+variable dy equal (xcm(top,y)-xcm(bot,y)-v_H0)/v_H0
+variable t equal elapsed*dt
+variable brittle equal c_beams[1]-f_creep[1]
+variable gabs equal abs(v_gamma)
+fix halt all halt {thermo_every} v_gabs > {gmax} error continue
+thermo_style custom step v_t v_gamma v_dy ke ebond c_beams[3] f_creep[1] f_creep[2] v_brittle
+thermo_modify format float %.10g norm no
+thermo {thermo_every}
+run {steps}
+"""
+    return deck
+
+
+def rate_deck(p: Params, lat, rate, strain, thermo_every=100, creep=True, maxbeams=None):
+    """Constant shear strain rate: the top platen moves at vx = rate * H (fix move);
+    the shear stress is minus the lattice force on the platen over Lx."""
+    if maxbeams is None:
+        maxbeams = coordination_max(lat)
+    steps = int(round(strain / rate / p.dt))
+    cr = ""
+    if creep:
+        cr = (f"fix creep all icedem/creep {p.nevery} seed {p.creep_seed} break {p.nu0} "
+              f"exponent {p.m} create {p.cnew} {p.rate} maxbeams {maxbeams}")
+    else:
+        cr = "fix creep all icedem/creep 1000000 seed 1 break 0.0"
+    hdr = HEADER.format(**_fmt(p, lat)).replace(
+        "fix nve mobile icedem/nve", "group inner subtract mobile top\nfix nve inner icedem/nve")
+    return hdr + f"""
+fix drive top move linear {float(rate * lat['H'])!r} 0.0 0.0
+{cr}
+compute ftop top reduce sum fx
+variable tau equal -c_ftop/v_Lx
+variable gamma equal (xcm(top,x)-xcm(bot,x)-v_gx0)/v_H0
+variable t equal elapsed*dt
+variable brittle equal c_beams[1]-f_creep[1]
+thermo_style custom step v_t v_gamma v_tau ke ebond c_beams[3] f_creep[1] f_creep[2] v_brittle
+thermo_modify format float %.10g norm no
+thermo {thermo_every}
+run {steps}
+""", steps
+
+
+# ----------------------------------------------------------------------------
+# running and parsing
+
+
+def run_deck(deck, workdir, lat, timeout=3600, log="log.lammps"):
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    write_data(workdir / "data.lat", lat)
+    (workdir / "in.creep").write_text(deck)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.run([lmp_command(), "-in", "in.creep", "-nocite", "-log", log],
+                       cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
+    out = p.stdout + p.stderr
+    if p.returncode != 0:
+        raise RuntimeError(f"lmp failed in {workdir} (rc={p.returncode}):\n{out[-3000:]}")
+    return out
+
+
+def thermo_table(output):
+    """The last thermo block: dict column -> array."""
+    lines = output.splitlines()
+    starts = [k for k, s in enumerate(lines) if s.strip().startswith("Step ")]
+    k = starts[-1]
+    cols = lines[k].split()
+    rows = []
+    for s in lines[k + 1:]:
+        parts = s.split()
+        if len(parts) != len(cols):
+            break
+        try:
+            rows.append([float(v) for v in parts])
+        except ValueError:
+            break
+    a = np.array(rows)
+    return {c: a[:, i] for i, c in enumerate(cols)}
+
+
+def loop_time(output):
+    m = re.findall(r"Loop time of ([0-9.eE+-]+)", output)
+    return float(m[-1]) if m else float("nan")
+
+
+# ----------------------------------------------------------------------------
+# analysis
+
+
+def steady_rate(t, g, t_start, nblocks=4):
+    """Steady strain rate: least-squares slope of gamma(t) for t >= t_start.
+
+    Uncertainty: the strain grows by discrete, correlated events, so the
+    residuals of one fit are not independent; the error is the standard error
+    of the slopes of nblocks consecutive blocks of the window (batch means).
+    Also returned: the slopes of the first and second half (steadiness).
+    """
+    sel = t >= t_start
+    t, g = t[sel], g[sel]
+    slope = np.polyfit(t, g, 1)[0]
+    blocks = np.array_split(np.arange(len(t)), nblocks)
+    bs = np.array([np.polyfit(t[b], g[b], 1)[0] for b in blocks])
+    err = bs.std(ddof=1) / np.sqrt(nblocks)
+    halves = [np.polyfit(t[b], g[b], 1)[0] for b in np.array_split(np.arange(len(t)), 2)]
+    return slope, err, halves
+
+
+def glen_fit(tau, rate, err):
+    """Weighted least squares of log(rate) = log(A') + n log(tau).
+
+    Weights from the relative rate errors; the reported standard errors are
+    the larger of the weighted-fit errors and those scaled by sqrt(chi2/dof)
+    (so a poor fit inflates them).  Returns dict(n, n_err, A, A_err_rel, chi2, dof).
+    """
+    tau, rate, err = map(np.asarray, (tau, rate, err))
+    X = np.log(tau)
+    Y = np.log(rate)
+    s = np.maximum(err / rate, 1e-3)
+    w = 1.0 / s**2
+    M = np.vstack([np.ones_like(X), X]).T
+    cov = np.linalg.inv(M.T @ (M * w[:, None]))
+    beta = cov @ (M.T @ (w * Y))
+    res = Y - M @ beta
+    chi2 = float(np.sum(w * res**2))
+    dof = len(X) - 2
+    scale = max(1.0, chi2 / dof) if dof > 0 else 1.0
+    se = np.sqrt(np.diag(cov) * scale)
+    return dict(n=float(beta[1]), n_err=float(se[1]), lnA=float(beta[0]), lnA_err=float(se[0]),
+                A=float(np.exp(beta[0])), chi2=chi2, dof=dof)

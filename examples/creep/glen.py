@@ -1,0 +1,292 @@
+#!/usr/bin/env python
+"""Glen's-law benchmark of fix icedem/creep (MODEL.md §3 viscous part, §8).
+
+Runs the constant-shear-stress block of creeplib.py at several stress levels,
+measures the steady shear strain rate of each, fits log(rate) vs log(tau)
+and writes a table (JSON + text) and a plot.
+
+  python glen.py --m 1                      # nu0 fixed (the physical series)
+  python glen.py --m 2 --scaled             # nu0 per level, rate / nu0 (quasi-static)
+  python glen.py --fastslow                 # brittle vs viscous figure
+  python glen.py --report                   # tables + plots from the saved results
+
+Conventions (README.md): simple shear, tau = F / Lx exactly, engineering shear
+strain gamma; Glen's tensor form eps_dot_xy = A tau_e^(n-1) tau_xy gives
+gamma_dot = 2 eps_dot_xy = 2 A tau^n, so A = (fit prefactor) / 2.
+"""
+
+import argparse
+import json
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from creeplib import (Params, creep_deck, glen_fit, loop_time, make_lattice,  # noqa: E402
+                      rate_deck, run_deck, steady_rate, thermo_table)
+
+HERE = Path(__file__).resolve().parent
+TAUS = [0.02, 0.032, 0.05, 0.08, 0.125, 0.2]
+GMAX = 0.03      # end of the steady window (total shear strain; tertiary creep beyond ~0.05)
+# mean E/E_c of the beams at tau (measured: about 0.01 at tau = 0.1, ~ tau^2)
+def e_ratio(tau):
+    return 0.01 * (tau / 0.1) ** 2
+
+
+DEFAULT_NU0 = {0.0: 0.003, 1.0: 0.3, 2.0: 1.0}
+
+
+def run_level(p, lat, tau, T, workdir, t_start=None):
+    steps = int(round(T / p.dt))
+    deck = creep_deck(p, lat, tau, steps, thermo_every=max(1, steps // 800), gmax=GMAX)
+    out = run_deck(deck, workdir, lat)
+    th = thermo_table(out)
+    t, g = th["v_t"], th["v_gamma"]
+    if t_start is None:
+        t_start = 5 * p.ramp
+    rate, err, halves = steady_rate(t, g, t_start)
+    return dict(tau=tau, nu0=p.nu0, m=p.m, T=T, t_end=float(t[-1]), t_start=t_start, rate=rate, err=err,
+                halves=halves, gamma_end=float(g[-1]), dilation_end=float(th["v_dy"][-1]),
+                creep_breaks=int(th["f_creep[1]"][-1]), created=int(th["f_creep[2]"][-1]),
+                brittle=int(th["v_brittle"][-1]), beams_end=int(th["c_beams[3]"][-1]),
+                beams_start=int(th["c_beams[3]"][0]),
+                loop_s=loop_time(out), steps=steps, workdir=str(workdir))
+
+
+def series(m, scaled, taus, T, nu0=None, nu_target=0.005, workers=2, tag=None, rate=None,
+           cnew=None, nx=None, ny=None):
+    kw = {}
+    if rate is not None:
+        kw["rate"] = rate
+    if cnew is not None:
+        kw["cnew"] = cnew
+    if nx is not None:
+        kw["nx"] = nx
+    if ny is not None:
+        kw["ny"] = ny
+    base = Params(m=m, **kw)
+    lat = make_lattice(base)
+    tag = tag or (f"m{m:g}" + ("_scaled" if scaled else ""))
+    jobs = []
+    for tau in taus:
+        if scaled:
+            # same mean event rate nu_target at every level (quasi-static time rescaling)
+            nu0_l = nu_target / e_ratio(tau) ** m
+        else:
+            nu0_l = DEFAULT_NU0[m] if nu0 is None else nu0
+        p = Params(m=m, nu0=float(f"{nu0_l:.6g}"), **kw)
+        jobs.append((p, tau))
+
+    def one(job):
+        p, tau = job
+        return run_level(p, lat, tau, T, HERE / "runs" / tag / f"tau{tau:g}")
+
+    t0 = time.time()
+    with ThreadPoolExecutor(workers) as ex:
+        rows = list(ex.map(one, jobs))
+    wall = time.time() - t0
+    tau = np.array([r["tau"] for r in rows])
+    y = np.array([r["rate"] / (r["nu0"] if scaled else 1.0) for r in rows])
+    e = np.array([r["err"] / (r["nu0"] if scaled else 1.0) for r in rows])
+    fit = glen_fit(tau, y, e)
+    res = dict(tag=tag, m=m, scaled=scaled, rows=rows, fit=fit, wall_s=wall,
+               lattice=dict(n=len(lat["x"]), beams=len(lat["bonds"]), Lx=lat["Lx"], H=lat["H"]),
+               params={k: v for k, v in vars(base).items() if k not in ("nu0", "extra")})
+    (HERE / "results").mkdir(exist_ok=True)
+    (HERE / "results" / f"{tag}.json").write_text(json.dumps(res, indent=1))
+    print_series(res)
+    return res
+
+
+def print_series(res):
+    scaled = res["scaled"]
+    print(f"# {res['tag']}: m = {res['m']:g}, {'rate/nu0' if scaled else 'rate'}, "
+          f"wall {res['wall_s']:.0f} s")
+    print(f"{'tau':>6} {'nu0':>10} {'gdot':>11} {'+-':>9} {'halves':>23} {'creep':>7} "
+          f"{'brit':>5} {'gamma':>8} {'loop_s':>7}")
+    for r in res["rows"]:
+        print(f"{r['tau']:6.3g} {r['nu0']:10.4g} {r['rate']:11.4e} {r['err']:9.2e} "
+              f"{r['halves'][0]:11.3e} {r['halves'][1]:11.3e} {r['creep_breaks']:7d} "
+              f"{r['brittle']:5d} {r['gamma_end']:8.4f} {r['loop_s']:7.1f}")
+    f = res["fit"]
+    print(f"n = {f['n']:.3f} +- {f['n_err']:.3f}   prefactor = {f['A']:.4g}   "
+          f"chi2/dof = {f['chi2']:.1f}/{f['dof']}")
+
+
+FASTSLOW = [("fast", 5e-3, 0.04), ("medium", 1e-3, 0.04), ("slow", 1e-5, 0.03)]
+
+
+def fastslow(m=1.0, workers=2, only=None):
+    """Constant shear-rate loading (top row moved at gamma_dot H), creep on (m = 1,
+    the same nu0 and creation as the Glen series) in all cases."""
+    p = Params(m=m, nu0=DEFAULT_NU0[m])
+    lat = make_lattice(p)
+    cases = [c for c in FASTSLOW if only is None or c[0] in only]
+
+    def one(c):
+        name, rate, strain = c
+        deck, steps = rate_deck(p, lat, rate, strain, thermo_every=max(1, int(strain / rate / p.dt) // 300))
+        out = run_deck(deck, HERE / "runs" / "fastslow" / name, lat)
+        th = thermo_table(out)
+        return dict(name=name, rate=rate, gamma=th["v_gamma"].tolist(), tau=th["v_tau"].tolist(),
+                    t=th["v_t"].tolist(), brittle=th["v_brittle"].tolist(),
+                    creep=th["f_creep[1]"].tolist(), created=th["f_creep[2]"].tolist(),
+                    loop_s=loop_time(out))
+
+    with ThreadPoolExecutor(workers) as ex:
+        rows = list(ex.map(one, cases))
+    old = HERE / "results" / "fastslow.json"
+    if only is not None and old.exists():        # keep the cases not rerun
+        keep = [r for r in json.loads(old.read_text())["rows"] if r["name"] not in only]
+        rows = sorted(keep + rows, key=lambda r: -r["rate"])
+    res = dict(m=m, nu0=p.nu0, rows=rows)
+    (HERE / "results").mkdir(exist_ok=True)
+    (HERE / "results" / "fastslow.json").write_text(json.dumps(res))
+    for r in rows:
+        tau = np.array(r["tau"])
+        k = int(np.argmax(tau))
+        print(f"{r['name']}: rate {r['rate']:g}, peak tau {tau[k]:.3f} at gamma {r['gamma'][k]:.4f}, "
+              f"final tau {np.mean(tau[-20:]):.3f}, brittle breaks {r['brittle'][-1]:.0f}, "
+              f"creep breaks {r['creep'][-1]:.0f}, created {r['created'][-1]:.0f}, loop {r['loop_s']:.1f} s")
+    return res
+
+
+G_ICE = 9.0e9 / (2 * (1 + 0.3))    # Pa, shear modulus of ice (Y = 9 GPa, nu = 0.3, MODEL.md §8)
+RHO_ICE = 917.0                     # kg/m^3
+A_ICE = 3.5e-25                     # Pa^-3 s^-1 at -10 C (Glen tensor form)
+A_PHYS = 1.0                        # m: physical disc spacing of the mapping
+
+
+def scaling(res):
+    """Map the simulation to ice: stress unit S (Pa) from the shear modulus,
+    time unit t_u (s) from the shear-wave speed with spacing a = A_PHYS m.
+
+    mu_sim: slope of the medium constant-rate run (results/fastslow.json).  Returns a dict with the
+    Glen factor A (tensor form, n fixed to 3 and fitted n) in simulation and SI
+    units, the acceleration A_sim / A_ice and the dimensionless
+    c_m = 2 A mu^(2m+1) (E_c/k_s)^m / nu0 (A = c_m nu0 (k_s/E_c)^m / (2 mu^(2m+1)))."""
+    p = Params(**{k: v for k, v in res["params"].items() if k in Params.__dataclass_fields__})
+    lat = make_lattice(p)
+    # shear modulus: slope of tau(gamma) of the medium-rate run (gamma_dot = 1e-3: creep has little
+    # time to act there) between gamma = 0.002 and 0.008
+    fs = json.loads((HERE / "results" / "fastslow.json").read_text())
+    fast = [r for r in fs["rows"] if r["name"] == "medium"][0]
+    g, tt = np.array(fast["gamma"]), np.array(fast["tau"])
+    sel = (g >= 0.002) & (g <= 0.008)
+    mu = float(np.polyfit(g[sel], tt[sel], 1)[0])
+    mus = [mu]
+    mass = float(np.sum(np.pi * lat["r"] ** 2))
+    rho_a = mass / (lat["Lx"] * lat["H"])
+    c_sim = np.sqrt(mu / rho_a)
+    c_ice = np.sqrt(G_ICE / RHO_ICE)
+    S = G_ICE / mu
+    t_u = A_PHYS * c_sim / c_ice
+    tau = np.array([r["tau"] for r in res["rows"]])
+    y = np.array([r["rate"] for r in res["rows"]])
+    e = np.array([r["err"] for r in res["rows"]])
+    w = (y / e) ** 2
+    pref3 = float(np.exp(np.sum(w * (np.log(y) - 3 * np.log(tau))) / np.sum(w)))
+    A3_sim = pref3 / 2                     # gamma_dot = 2 A tau^3
+    A3_si = A3_sim / (S ** 3 * t_u)
+    nu0 = res["rows"][0]["nu0"]
+    m = res["m"]
+    c_m = 2 * A3_sim * mu ** (2 * m + 1) * (p.Ec / p.ks) ** m / nu0 if m == 1 else None
+    return dict(mu_sim=mu, mu_spread=float(np.std(mus)), rho_a=rho_a, c_sim=float(c_sim),
+                c_ice=float(c_ice), S_Pa=S, t_u_s=t_u, A3_sim=A3_sim, A3_si=A3_si,
+                accel=A3_si / A_ICE, c1=c_m, nu0=nu0,
+                nu0_real_per_s=nu0 / t_u / (A3_si / A_ICE))
+
+
+def plot_glen(results, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for res, mk in zip(results, "osd^v<>"):
+        tau = np.array([r["tau"] for r in res["rows"]])
+        div = np.array([r["nu0"] if res["scaled"] else 1.0 for r in res["rows"]])
+        y = np.array([r["rate"] for r in res["rows"]]) / div
+        e = np.array([r["err"] for r in res["rows"]]) / div
+        f = res["fit"]
+        lab = (f"m={res['m']:g}{' (rate/nu0)' if res['scaled'] else ''}: "
+               f"n={f['n']:.2f}±{f['n_err']:.2f}")
+        h = ax.errorbar(tau, y, yerr=e, fmt=mk, ms=5, capsize=2, label=lab)
+        tt = np.geomspace(tau.min(), tau.max(), 50)
+        ax.plot(tt, f["A"] * tt ** f["n"], "-", color=h[0].get_color(), lw=1)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"shear stress $\tau$ (units of $k_s$/a)")
+    ax.set_ylabel(r"steady shear rate $\dot\gamma$ (or $\dot\gamma/\nu_0$)")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+def plot_fastslow(res, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for r in res["rows"]:
+        g, tau = np.array(r["gamma"]), np.array(r["tau"])
+        lab = (f"{r['name']}: $\\dot\\gamma$={r['rate']:g}, brittle {r['brittle'][-1]:.0f}, "
+               f"creep {r['creep'][-1]:.0f}")
+        a1.plot(g, tau, label=lab)
+        a2.plot(g, np.array(r["brittle"]), label=f"{r['name']} brittle")
+        a2.plot(g, np.array(r["creep"]), "--", label=f"{r['name']} creep")
+    a1.set_xlabel(r"shear strain $\gamma$")
+    a1.set_ylabel(r"shear stress $\tau$")
+    a1.legend(fontsize=8)
+    a2.set_xlabel(r"shear strain $\gamma$")
+    a2.set_ylabel("beams broken (cumulative)")
+    a2.set_yscale("symlog")
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--m", type=float, default=1.0)
+    ap.add_argument("--scaled", action="store_true", help="nu0 per level, fit rate/nu0")
+    ap.add_argument("--nu0", type=float, default=None)
+    ap.add_argument("--T", type=float, default=4000.0, help="run time per level")
+    ap.add_argument("--taus", type=str, default=",".join(map(str, TAUS)))
+    ap.add_argument("--rate", type=float, default=None, help="creation rate")
+    ap.add_argument("--cnew", type=float, default=None)
+    ap.add_argument("--tag", type=str, default=None)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--fastslow", action="store_true")
+    ap.add_argument("--only", type=str, default=None, help="fastslow: rerun only these cases")
+    ap.add_argument("--report", action="store_true")
+    a = ap.parse_args()
+    if a.fastslow:
+        res = fastslow(workers=a.workers, only=a.only.split(",") if a.only else None)
+        plot_fastslow(res, HERE / "fastslow.png")
+        return
+    if a.report:
+        results = [json.loads(f.read_text()) for f in sorted((HERE / "results").glob("m*.json"))]
+        for r in results:
+            print_series(r)
+        plot_glen(results, HERE / "glen.png")
+        m1 = [r for r in results if r["tag"] == "m1"]
+        if m1:
+            sc = scaling(m1[0])
+            (HERE / "results" / "scaling.json").write_text(json.dumps(sc, indent=1))
+            for k, v in sc.items():
+                print(f"{k:>16} = {v:.4g}" if v is not None else f"{k:>16} = -")
+        fs = HERE / "results" / "fastslow.json"
+        if fs.exists():
+            plot_fastslow(json.loads(fs.read_text()), HERE / "fastslow.png")
+        return
+    taus = [float(s) for s in a.taus.split(",")]
+    series(a.m, a.scaled, taus, a.T, nu0=a.nu0, workers=a.workers, tag=a.tag, rate=a.rate,
+           cnew=a.cnew)
+
+
+if __name__ == "__main__":
+    main()
