@@ -1,0 +1,80 @@
+"""Reduced runs of the examples/fragmentation and examples/slope scenes."""
+
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from icedem.fragments import fit_power_law, fragment_sizes, sizes_from_labels
+from icedem.io import read_dump, read_dump_local
+from icedem_testlib import run_lmp
+
+EX = Path(__file__).resolve().parents[2] / "examples"
+sys.path.insert(0, str(EX / "fragmentation"))
+sys.path.insert(0, str(EX / "slope"))
+import make_plate  # noqa: E402
+import make_block  # noqa: E402
+from analyze_fragments import frag_labels  # noqa: E402
+
+
+def _result(out):
+    line = [l for l in out.splitlines() if l.startswith("RESULT")][-1].split()
+    return {line[k]: float(line[k + 1]) for k in range(1, len(line) - 2, 2) if line[k] != "of"}
+
+
+def test_fragmentation_reduced(tmp_path):
+    """R = 20 m plate (1452 discs), expansion rate 0.1 /s (about 6 eps_c c/R):
+    the plate breaks into many fragments; fragment/atom labels (beam-less
+    discs made singletons) equal the connected components of the dumped beam
+    list; mass is conserved; the ML exponent over all sizes lies in
+    [1.1, 2.0] (broad band: this size is below the range of a clean power
+    law; the full scene measures it)."""
+    shutil.copy(EX / "fragmentation" / "in.fragmentation", tmp_path)
+    x, r, pairs = make_plate.main(["--radius", "20", "--out", str(tmp_path / "data.t"),
+                                   "--params", str(tmp_path / "params.t")])
+    deck = (tmp_path / "in.fragmentation").read_text() + (
+        "compute bl all property/local batom1 batom2\n"
+        "dump 3 all local 1 beams.t c_bl[1] c_bl[2]\nrun 0 post no\n")
+    (tmp_path / "in.fragmentation").write_text(deck)
+    _, out = run_lmp(f"variable data index data.t\nvariable params index params.t\n"
+                     f"variable rate index 0.1\nvariable tag index t\n"
+                     f"include in.fragmentation\n", tmp_path, nprocs=2, name="in.t")
+    assert "beams stopped breaking" in out
+    fr = read_dump(tmp_path / "frag.t.dump", frame=-1)
+    lab = frag_labels(fr)
+    sizes = sizes_from_labels(lab)
+    ids = np.asarray(fr["id"]).astype(int)
+    _, _, rows = read_dump_local(tmp_path / "beams.t")[-1]
+    beams = np.asarray(rows, int).reshape(-1, 2)
+    np.testing.assert_array_equal(np.sort(sizes), np.sort(fragment_sizes(len(ids), beams, ids)))
+    assert len(sizes) >= 30 and sizes[0] < 0.2 * len(ids)
+    mass = np.asarray(fr["mass"], float)
+    m_expect = 917.0 * np.pi * np.sum(np.asarray(fr["radius"], float) ** 2)
+    assert len(ids) == len(x)
+    np.testing.assert_allclose(sizes_from_labels(lab, mass).sum(), m_expect, rtol=1e-9)
+    fit = fit_power_law(sizes, s_min=1, n_boot=0)
+    assert 1.1 < fit.tau < 2.0, fit
+
+
+def _slope(tmp_path, lf, L=30.0, H=6.0):
+    d = tmp_path / f"lf{lf:g}"
+    d.mkdir()
+    shutil.copy(EX / "slope" / "in.slope", d)
+    make_block.main(["--length", f"{L:g}", "--height", f"{H:g}", "--out", str(d / "data.block"),
+                     "--params", str(d / "params.block")])
+    _, out = run_lmp(f"variable Lf index {lf:g}\nvariable trun index 0.5\ninclude in.slope\n",
+                     d, nprocs=1, name="in.t")
+    return _result(out)
+
+
+def test_slope_slides_below_and_sticks_above_critical(tmp_path):
+    """Block 30 m x 6 m on a 15 degree slope, mu = 0.5: static estimate
+    Lf_crit = L tan(15)/mu = 16 m.  Lf = 3 m: the rigid-block acceleration
+    g (sin - mu cos Lf/L) gives v = 1.0 m/s after the 0.25 s ramp + 0.5 s;
+    the block must slide (v > 0.5 m/s).  Lf = L (friction everywhere,
+    mu > tan 15): it must stick (v < 1 cm/s, displacement < 1 cm)."""
+    slide = _slope(tmp_path, 3.0)
+    stick = _slope(tmp_path, 30.0)
+    assert slide["vcm"] > 0.5 and slide["dx"] > 0.1, slide
+    assert abs(stick["vcm"]) < 0.01 and abs(stick["dx"]) < 0.01, stick
