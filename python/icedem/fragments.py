@@ -42,10 +42,18 @@ def fragment_labels(n_atoms, beams, ids=None):
     return csgraph.connected_components(g, directed=False)
 
 
-def sizes_from_labels(labels, weights=None):
+def sizes_from_labels(labels, weights=None, zero_is_single=True):
     """Fragment sizes (sorted, largest first) from per-atom fragment labels
-    (for example the ``c_frag`` column of compute fragment/atom)."""
-    labels = np.asarray(labels)
+    (for example the ``c_frag`` column of compute fragment/atom).
+
+    LAMMPS' compute fragment/atom gives label 0 to every atom without bonds;
+    with ``zero_is_single`` (the default) each such atom is its own fragment
+    of size 1 instead of all of them forming one fragment."""
+    labels = np.asarray(labels).astype(np.int64).ravel()
+    if zero_is_single and np.any(labels == 0):
+        labels = labels.copy()
+        z = np.nonzero(labels == 0)[0]
+        labels[z] = -1 - np.arange(len(z))      # distinct, never a real fragment ID (> 0)
     _, inv = np.unique(labels, return_inverse=True)
     w = np.ones(len(labels)) if weights is None else np.asarray(weights, float)
     sizes = np.bincount(inv.ravel(), weights=w)
@@ -58,7 +66,7 @@ def fragment_sizes(n_atoms, beams, ids=None, weights=None):
     """Fragment sizes (largest first) from a beam list (connected components;
     a disc without beams is a fragment of size 1)."""
     _, labels = fragment_labels(n_atoms, beams, ids)
-    return sizes_from_labels(labels, weights)
+    return sizes_from_labels(labels, weights, zero_is_single=False)   # 0 is a component here
 
 
 def log_binned_distribution(sizes, bins_per_decade=5, s_min=None, discrete=True):

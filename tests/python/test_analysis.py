@@ -373,3 +373,13 @@ run 20
                      str(tmp_path / "beams.dump"), "--beam-value", "strain",
                      "--color", "speed"]) == 0
     assert png.stat().st_size > 5000
+
+
+def test_label_zero_is_a_single_disc_each():
+    """compute fragment/atom labels unbonded atoms 0: each is its own fragment."""
+    from icedem.fragments import sizes_from_labels
+    lab = [5, 5, 5, 0, 0, 7, 7, 0]
+    assert list(sizes_from_labels(lab)) == [3, 2, 1, 1, 1]
+    assert list(sizes_from_labels(lab, zero_is_single=False)) == [3, 3, 2]
+    w = [1, 1, 1, 2, 3, 1, 1, 4]
+    assert list(sizes_from_labels(lab, weights=w)) == [4.0, 3.0, 3.0, 2.0, 2.0]
