@@ -282,6 +282,9 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
   double *bref = history->bref;
   const double *thresh = threshold;
   BeamResult r;
+  if (nbondlist == 0) return;
+  const double *x0 = x[0], *v0 = v[0], *w0 = omega[0], *q0 = quat[0];
+  double *f0 = f[0], *t0 = torque[0];
 
   for (int n = 0; n < nbondlist; n++) {
     const int type = bondlist[n][2];
@@ -294,11 +297,15 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
     double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
     if (ref[ICEDEM::REF_L0] == 0.0) set_reference(n, i1, i2, a, b, ref);
 
-    const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
-    const Vec2 dv(v[b][0] - v[a][0], v[b][1] - v[a][1]);
-    const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
-    const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
-    ICEDEM::beam_force<DAMP>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2], r);
+    // per-atom arrays read through their contiguous blocks (x[0] + 3 a, ...):
+    // the same values, without one row-pointer load per array and atom
+    const double *xa = x0 + 3 * a, *xb = x0 + 3 * b;
+    const double *va = v0 + 3 * a, *vb = v0 + 3 * b;
+    const Vec2 d(xb[0] - xa[0], xb[1] - xa[1]);
+    const Vec2 dv(vb[0] - va[0], vb[1] - va[1]);
+    const Vec2 za = ICEDEM::rot_from_quat(q0[4 * a], q0[4 * a + 3]);
+    const Vec2 zb = ICEDEM::rot_from_quat(q0[4 * b], q0[4 * b + 3]);
+    ICEDEM::beam_force<DAMP>(coeffs[type], ref, d, dv, za, zb, w0[3 * a + 2], w0[3 * b + 2], r);
 
     double measure;
     if (CRIT == BREAK_ENERGY) measure = r.energy;
@@ -319,14 +326,14 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
     }
 
     if (a < nlocal) {
-      f[a][0] += r.fa.x();
-      f[a][1] += r.fa.y();
-      torque[a][2] += r.ta;
+      f0[3 * a] += r.fa.x();
+      f0[3 * a + 1] += r.fa.y();
+      t0[3 * a + 2] += r.ta;
     }
     if (b < nlocal) {
-      f[b][0] -= r.fa.x();
-      f[b][1] -= r.fa.y();
-      torque[b][2] += r.tb;
+      f0[3 * b] -= r.fa.x();
+      f0[3 * b + 1] -= r.fa.y();
+      t0[3 * b + 2] += r.tb;
     }
     if (EVFLAG) tally(a, b, nlocal, r.energy, r.fa, d);
   }

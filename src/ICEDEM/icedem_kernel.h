@@ -81,19 +81,25 @@ inline bool beam_reference(const Vec2 &d, const Vec2 &za, const Vec2 &zb, double
 // for c > 0, |s| < 1/8 and |c + i s| = 1, arg = asin(s) = sum_k a_k s^(2k+1)
 // with a_k = binom(2k, k) / (4^k (2k + 1)); the terms up to k = 9 leave a
 // remainder below 2e-19 relative (under one ulp).  Anything else -> atan2.
+// The polynomial p(z) = a_1 + a_2 z + ... + a_9 z^8 is evaluated in Estrin's
+// scheme (pairs, then powers z^2, z^4, z^8), which has a dependency chain of
+// about 5 multiply/add steps instead of Horner's 16: in the beam loop this
+// chain was the longest one.  All terms are positive (no cancellation), so p
+// keeps a relative rounding error of a few ulp, and since s z p <= 0.003 s
+// that adds < 1e-18 relative to the result: the final rounding of s + s z p
+// dominates, as with Horner (kernel test Rotation.UnitArgSeriesMatchesAtan2).
 inline double unit_arg(double c, double s)
 {
   const double z = s * s;
   if (c > 0.0 && z < 0.015625 && std::fabs(c * c + z - 1.0) < 1.0e-12) {
-    double p = 0x1.3fde50d79435ep-7;    // a_9
-    p = p * z + 0x1.7a87878787878p-7;
-    p = p * z + 0x1.c99999999999ap-7;
-    p = p * z + 0x1.1c4ec4ec4ec4fp-6;
-    p = p * z + 0x1.6e8ba2e8ba2e9p-6;
-    p = p * z + 0x1.f1c71c71c71c7p-6;
-    p = p * z + 0x1.6db6db6db6db7p-5;
-    p = p * z + 0x1.3333333333333p-4;
-    p = p * z + 0x1.5555555555555p-3;    // a_1 = 1/6
+    const double z2 = z * z, z4 = z2 * z2;
+    const double p01 = 0x1.5555555555555p-3 + 0x1.3333333333333p-4 * z;    // a_1 = 1/6, a_2
+    const double p23 = 0x1.6db6db6db6db7p-5 + 0x1.f1c71c71c71c7p-6 * z;    // a_3, a_4
+    const double p45 = 0x1.6e8ba2e8ba2e9p-6 + 0x1.1c4ec4ec4ec4fp-6 * z;    // a_5, a_6
+    const double p67 = 0x1.c99999999999ap-7 + 0x1.7a87878787878p-7 * z;    // a_7, a_8
+    const double p03 = p01 + z2 * p23;
+    const double p47 = p45 + z2 * p67;
+    const double p = p03 + z4 * (p47 + z4 * 0x1.3fde50d79435ep-7);    // a_9
     return s + s * z * p;
   }
   return std::atan2(s, c);

@@ -705,6 +705,25 @@ TEST(Rotation, UnitArgSeriesMatchesAtan2)
   EXPECT_EQ(ICEDEM::unit_arg(0.5, 0.05), std::atan2(0.05, 0.5));
 }
 
+// Estrin evaluation of the series (shorter dependency chain than Horner): still
+// within one ulp of glibc atan2 over the whole series range, and odd in s.
+TEST(Rotation, UnitArgSeriesWithinOneUlp)
+{
+  std::mt19937 gen(777);
+  std::uniform_real_distribution<double> u(-0.1254, 0.1254);
+  int over = 0;
+  for (int k = 0; k < 200000; k++) {
+    const double th = (k % 4 == 0) ? u(gen) * 1e-4 : u(gen);
+    const double c = std::cos(th), s = std::sin(th);
+    const double ref = std::atan2(s, c);
+    const double got = ICEDEM::unit_arg(c, s);
+    const double ulp = std::nextafter(std::fabs(ref), INFINITY) - std::fabs(ref);
+    if (std::fabs(got - ref) > ulp) over++;
+    EXPECT_EQ(ICEDEM::unit_arg(c, -s), -got);
+  }
+  EXPECT_EQ(over, 0);
+}
+
 // ---- tangential friction (friction_force) ------------------------------------------
 // Spring-slider law, written out here: xi_trial = xi + vt dt, ft = kt xi_trial +
 // gt vt; if |ft| > mu max(fn, 0): ft = mu fn sign(ft), xi = (ft - gt vt) / kt.
