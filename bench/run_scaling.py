@@ -135,6 +135,7 @@ def main(argv=None):
                        "Bond": r["Bond"], "Pair": r["Pair"], "Neigh": r["Neigh"],
                        "Comm": r["Comm"], "Modify": r.get("Modify", float("nan")),
                        "Other": r.get("Other", float("nan")),
+                       "cpu_pct": r.get("cpu_pct", float("nan")),
                        "lammps_mb": r["lammps_mb_per_rank"] * nprocs,
                        "peak_rss_mb": r["peak_rss_mb"]}
                 rows.append(row)
@@ -145,18 +146,19 @@ def main(argv=None):
 
     print(f"machine: {os.cpu_count()} CPUs, {cpu_model()}; wall {time.time() - t0:.0f} s; "
           f"load before {load0[0]:.2f}, after {os.getloadavg()[0]:.2f}\n")
-    print("| discs | ranks | deck | steps | loop (s) | disc-steps/s | ns/beam-step (Bond) | "
+    print("| discs | ranks | deck | steps | loop (s) | %CPU | disc-steps/s | ns/beam-step (Bond) | "
           "Bond | Pair | Neigh | Comm | Modify | LAMMPS mem (MB, all ranks) | peak RSS (MB, all ranks) |")
-    print("|" + "---|" * 14)
+    print("|" + "---|" * 15)
     for r in rows:
         print(f"| {r['discs']} | {r['ranks']} | {r['deck']} | {r['steps']} | {r['loop']:.2f} | "
+              f"{r['cpu_pct']:.0f} | "
               f"{r['disc_steps_s']:.3e} | {r['ns_beam_step']:.1f} | {r['Bond']:.2f} | "
               f"{r['Pair']:.2f} | {r['Neigh']:.2f} | {r['Comm']:.2f} | {r['Modify']:.2f} | "
               f"{r['lammps_mb']:.0f} | {r['peak_rss_mb']:.0f} |")
     print()
     print("| discs | ranks | icedem disc-steps/s | vs bpm/rotational | vs bpm/spring | "
-          "parallel efficiency 1->2 (icedem) |")
-    print("|---|---|---|---|---|---|")
+          "parallel efficiency 1->2 (icedem) | %CPU (icedem) | same from CPU time |")
+    print("|---|---|---|---|---|---|---|---|")
     by = {(r["deck"], r["discs"], r["ranks"]): r for r in rows}
     for r in rows:
         if r["deck"] != "icedem":
@@ -166,9 +168,13 @@ def main(argv=None):
         spr = by.get(("bpm/spring",) + k)
         one = by.get(("icedem", r["discs"], 1))
         eff = (one["loop"] / (r["loop"] * r["ranks"])) if one else float("nan")
+        # the same with loop CPU time (loop x %CPU): less sensitive to other jobs
+        effc = (one["loop"] * one["cpu_pct"] / (r["loop"] * r["cpu_pct"] * r["ranks"])
+                if one else float("nan"))
         print(f"| {r['discs']} | {r['ranks']} | {r['disc_steps_s']:.3e} | "
               f"{(rot['loop'] / r['loop']) if rot else float('nan'):.2f}x | "
-              f"{(spr['loop'] / r['loop']) if spr else float('nan'):.2f}x | {eff:.2f} |")
+              f"{(spr['loop'] / r['loop']) if spr else float('nan'):.2f}x | {eff:.2f} | "
+              f"{r['cpu_pct']:.0f} | {effc:.2f} |")
     if a.json:
         Path(a.json).write_text(json.dumps(rows, indent=1))
 
