@@ -625,5 +625,10 @@ void *BondIcedemBeam::extract(const char *str, int &dim)
   if (strcmp(str, "s_mu") == 0) return (void *) smu;
   if (strcmp(str, "b_mu") == 0) return (void *) bmu;
   if (strcmp(str, "E_c") == 0) return (void *) ecrit;
+  // what the 5th coefficient limits: 0 none, 1 energy, 2 strain, 3 stress
+  if (strcmp(str, "criterion") == 0) {
+    dim = 0;
+    return (void *) &criterion;
+  }
   return nullptr;
 }

@@ -79,7 +79,7 @@ enum { STREAM_BREAK = 1, STREAM_CREATE = 2 };
 /* ---------------------------------------------------------------------- */
 
 FixIcedemCreep::FixIcedemCreep(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), nu0(0.0), mexp(1.0), cnew(0.0), rate(0.0), maxbeams(-1), btype(1),
+    Fix(lmp, narg, arg), nu0(0.0), mexp(1.0), eref(0.0), cnew(0.0), rate(0.0), maxbeams(-1), btype(1),
     seed(0), do_break(false), do_create(false), rmax(0.0), cut_create(0.0), nbroken_total(0),
     ncreated_total(0), ncalls_create(-1), history(nullptr), list(nullptr)
 {
@@ -101,6 +101,12 @@ FixIcedemCreep::FixIcedemCreep(LAMMPS *lmp, int narg, char **arg) :
       if (!(nu0 >= 0.0))
         error->all(FLERR, "fix icedem/creep: break rate nu0 must be >= 0 (got {})", nu0);
       do_break = nu0 > 0.0;
+      iarg += 2;
+    } else if (strcmp(kw, "energy") == 0) {
+      need(1);
+      eref = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(eref > 0.0))
+        error->all(FLERR, "fix icedem/creep: reference energy must be > 0 (got {})", eref);
       iarg += 2;
     } else if (strcmp(kw, "exponent") == 0) {
       need(1);
@@ -179,6 +185,17 @@ void FixIcedemCreep::init()
   if (!history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
   if (btype > atom->nbondtypes)
     error->all(FLERR, "fix icedem/creep: btype {} is not a bond type", btype);
+  if (do_break && eref <= 0.0) {
+    int dim;
+    auto crit = (const int *) force->bond->extract("criterion", dim);
+    // the rate needs an energy scale: the 5th bond coefficient is one only
+    // with break energy (or break no)
+    if (crit && (*crit == 2 || *crit == 3))
+      error->all(FLERR,
+                 "fix icedem/creep: with bond_style icedem/beam break {} the 5th bond coefficient "
+                 "is a {}, not the energy E_c of the creep rate: give it with keyword energy E",
+                 *crit == 2 ? "strain" : "stress", *crit == 2 ? "strain" : "stress");
+  }
 
   const int nlocal = atom->nlocal;
   const int *mask = atom->mask;
@@ -323,7 +340,7 @@ bigint FixIcedemCreep::creep_break()
     const ICEDEM::BeamCoeff c = {ks[type], kb[type], 0.0, 0.0};
     ICEDEM::beam_force<false>(c, ref, d, zero, za, zb, 0.0, 0.0, r);
 
-    const double ratio = r.energy / ec[type];
+    const double ratio = r.energy / (eref > 0.0 ? eref : ec[type]);
     const double nu = nu0 * (linear ? ratio : std::pow(ratio, mexp));
     const double p = -std::expm1(-nu * dtn);
     const double u = uniform(seed, tag[a], tag[b], step, STREAM_BREAK);

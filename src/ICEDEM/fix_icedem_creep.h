@@ -52,7 +52,8 @@ class FixIcedemCreep : public Fix {
   static double uniform(uint64_t seed, int64_t lo, int64_t hi, int64_t step, uint64_t stream);
 
  private:
-  double nu0, mexp;           // breaking: rate prefactor and exponent m
+  double nu0, mexp;
+  double eref;                // energy scale E_c of the rate (0: the bond type's 5th coefficient)           // breaking: rate prefactor and exponent m
   double cnew, rate;          // creation: range factor and rate
   int maxbeams, btype;        // creation: cap per disc, bond type of new beams
   uint64_t seed;

@@ -340,3 +340,50 @@ run 10
     need = float(re.search(r"use comm_modify cutoff (\S+)", err).group(1))
     assert need > 1.2 * 2 * r.max() + 0.3 - 1e-9
 
+
+
+def _creep_count(tmp_path, name, bond_style, coeff5, fix_extra):
+    wd = tmp_path / name
+    wd.mkdir()
+    _lattice(wd / "data.lat", nx=12, ny=12)
+    deck = deck_header(cutoff=3.0) + f"""read_data data.lat
+set group all density/disc 1.0
+pair_style zero 1.5
+pair_coeff * *
+bond_style {bond_style}
+bond_coeff 1 {KS} {KB} 0.0 0.0 {coeff5}
+fix creep all icedem/creep 10 break 0.5 seed 99 {fix_extra}
+thermo_style custom step f_creep[1]
+thermo 100
+timestep 0.01
+run 0
+change_box all x scale 1.01 y scale 1.01 remap
+run 400
+"""
+    rc, out = run_lmp(deck, wd, check=False)
+    return rc, out
+
+
+def test_energy_keyword_sets_the_rate_scale(tmp_path):
+    """`energy E` replaces the 5th bond coefficient in nu = nu0 (E/E_c)^m:
+    the same value gives the identical run; half of it doubles the rate."""
+    _, same = _creep_count(tmp_path, "a", "icedem/beam", EC, "")
+    _, kw = _creep_count(tmp_path, "b", "icedem/beam", EC, f"energy {EC}")
+    # a break threshold far away + energy keyword: same creep breaks
+    _, far = _creep_count(tmp_path, "c", "icedem/beam", 1e30, f"energy {EC}")
+    _, half = _creep_count(tmp_path, "d", "icedem/beam", EC, f"energy {EC / 2}")
+    n = [thermo(o)[-1][1][-1, 1] for o in (same, kw, far, half)]
+    assert n[0] == n[1] == n[2] > 20
+    # E/E_c doubles -> rate doubles: counts of a Poisson-like process, 144*3 beams
+    assert n[3] > 1.4 * n[0]
+
+
+def test_stress_criterion_needs_the_energy_keyword(tmp_path):
+    rc, out = _creep_count(tmp_path, "e", "icedem/beam break stress", 50.0, "")
+    err = lammps_error(out) or ""
+    assert rc != 0 and "give it with keyword energy E" in err and "break stress" in err, out[-800:]
+    rc, out = _creep_count(tmp_path, "f", "icedem/beam break stress", 1e30, f"energy {EC}")
+    assert rc == 0, out[-1500:]
+    assert thermo(out)[-1][1][-1, 1] > 20
+    rc, out = _creep_count(tmp_path, "g", "icedem/beam", EC, "energy -1")
+    assert "reference energy must be > 0" in (lammps_error(out) or "")
