@@ -12,6 +12,7 @@
 #include "bond_icedem_beam.h"
 #include "compute_icedem_beams.h"
 #include "compute_icedem_dtcrit.h"
+#include "compute_icedem_fragments.h"
 #include "compute_icedem_breaks.h"
 #include "fix_icedem_beam_history.h"
 #include "fix_icedem_buoyancy.h"
@@ -104,6 +105,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                      "ICEDEM " ICEDEM_VERSION " disc integrator (symplectic Euler / Verlet)");
   r.v2<FixIcedemWall>("fix", "icedem/wall",
                       "ICEDEM " ICEDEM_VERSION " walls and bed (planes or region), contact law + friction");
+  r.v2<ComputeIcedemFragments>("compute", "icedem/fragments",
+                               "ICEDEM " ICEDEM_VERSION " fragments of the beam network");
   r.v2<ComputeIcedemBeams>("compute", "icedem/beams",
                            "ICEDEM " ICEDEM_VERSION
                            " beam counts: broken, broken this step, present");
