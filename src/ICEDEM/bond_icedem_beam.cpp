@@ -258,6 +258,22 @@ void BondIcedemBeam::compute(int eflag, int vflag)
     if (nall) repair();
   }
   ghostbreaks.clear();
+
+  // at the start of a run: warn about new beams between overlapping discs
+  if (update->setupflag) {
+    bigint mine = noverlap, all = 0;
+    double ovall = 0.0;
+    MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    MPI_Allreduce(&maxoverlap, &ovall, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (all && comm->me == 0)
+      error->warning(FLERR,
+                     "bond_style icedem/beam: {} beams join discs that overlap by more than 10% "
+                     "of their radius sum (largest {:.0f}%); if such a beam breaks, the contact "
+                     "pair style releases that overlap energy at once (check the lattice)",
+                     all, 100.0 * ovall);
+    noverlap = 0;
+    maxoverlap = 0.0;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -483,6 +499,16 @@ void BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *
                atom->tag[a], atom->tag[b]);
   memcpy(stored, ref, ICEDEM::REF_SIZE * sizeof(double));
   history->share_reference(i1, history->bslot[n], i2);
+  // a beam that joins overlapping discs holds them apart; if it breaks, the
+  // contact pair style releases the overlap at once (counted, warned at setup)
+  if (atom->radius_flag && a < atom->nlocal) {
+    const double rsum = atom->radius[a] + atom->radius[b];
+    if (ref[ICEDEM::REF_L0] < 0.9 * rsum) {
+      noverlap++;
+      const double ov = 1.0 - ref[ICEDEM::REF_L0] / rsum;
+      if (ov > maxoverlap) maxoverlap = ov;
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------

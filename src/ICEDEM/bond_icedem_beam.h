@@ -46,6 +46,8 @@ class BondIcedemBeam : public Bond {
   double *threshold;            // per type: energy, strain or stress at which a beam
                                 // breaks; with break no: the |strain| blow-up limit 1
   FixIcedemBeamHistory *history;
+  bigint noverlap = 0;          // new beams between overlapping discs (warned at setup)
+  double maxoverlap = 0.0;
   std::vector<tagint> ghostbreaks;    // (low, high) IDs of this step's breaks with a ghost end
   std::vector<tagint> allbreaks;      // the same, gathered from all ranks (repair)
   std::vector<int> gcounts, gdispls;

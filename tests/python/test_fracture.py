@@ -287,3 +287,24 @@ run 200 post no
     assert L.extract_variable("vl", None, 0) > 1e-3
     assert abs(L.extract_variable("va", None, 0)) < 1e-12
     L.close()
+
+
+def test_warning_for_beams_between_overlapping_discs(tmp_path):
+    """A beam made between discs that overlap by 25 % would release that
+    overlap as contact energy when it breaks: warned once, at the first setup."""
+    from icedem_testlib import deck_header, run_lmp, write_data
+    write_data(tmp_path / "ov.data", [[0.0, 0.0], [1.5, 0.0], [5.0, 0.0], [7.0, 0.0]],
+               [1.0, 1.0, 1.0, 1.0], bonds=[(1, 2), (3, 4)])
+    deck = deck_header(boundary="f f p", cutoff=4.0) + """read_data ov.data
+set group all density/disc 1.0
+pair_style icedem/contact
+pair_coeff * * 100.0 0.0
+bond_style icedem/beam
+bond_coeff 1 100.0 10.0 0.0 0.0 1.0
+fix nve all icedem/nve
+run 0
+run 0
+"""
+    _, out = run_lmp(deck, tmp_path)
+    warns = [l for l in out.splitlines() if "overlap by more than 10%" in l]
+    assert len(warns) == 1 and "1 beams" in warns[0] and "largest 25%" in warns[0]
