@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ICEDEM: install everything into ./.venv (LAMMPS wheel with MPICH, the ICEDEM
-# plugin and Python tools), then run the main example on 2 MPI ranks.
+# plugin and Python tools), then run the main example (glacier calving) on 2 MPI ranks.
 #   tools/install.sh              install + main example
 #   tools/install.sh --no-example install only
 set -euo pipefail
@@ -16,7 +16,11 @@ fi
 echo "ICEDEM installed: $(.venv/bin/icedem plugin)"
 
 if [ "${1:-}" != "--no-example" ]; then
-  cd examples/beam
-  "$ROOT/.venv/bin/mpirun" -np 2 "$ROOT/.venv/bin/lmp" -in in.beam -log log.local
-  echo "Main example done: examples/beam/log.local (reference log: examples/beam/log.14Dec26.beam.g++.2)"
+  # main example: calving glacier front (examples/glacier/README.md)
+  cd examples/glacier
+  "$ROOT/.venv/bin/python" make_glacier.py
+  "$ROOT/.venv/bin/mpirun" -np 2 "$ROOT/.venv/bin/lmp" -in in.glacier -log log.local
+  "$ROOT/.venv/bin/python" analyze.py
+  echo "Main example done: examples/glacier/log.local and glacier_*.png" \
+       "(reference log: examples/glacier/log.14Dec26.glacier.g++.2)"
 fi

@@ -28,7 +28,7 @@
 #define ICEDEM_LAMMPS_VERSION "22 Jul 2025"
 #endif
 #ifndef ICEDEM_VERSION
-#define ICEDEM_VERSION "0.1.0"
+#define ICEDEM_VERSION "0.2.0"
 #endif
 
 using namespace LAMMPS_NS;
