@@ -503,13 +503,9 @@ double FixIcedemCreep::compute_vector(int k)
 {
   if (k == 0) return (double) nbroken_total;
   if (k == 1) return (double) ncreated_total;
-  bigint local = 0, all = 0;
-  const tagint *tag = atom->tag;
-  for (int i = 0; i < atom->nlocal; i++)
-    for (int m = 0; m < atom->num_bond[i]; m++)
-      if (atom->bond_type[i][m] > 0 && tag[i] < atom->bond_atom[i][m]) local++;
-  MPI_Allreduce(&local, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  return (double) all;
+  // beams present now: the history fix counts them (each once, over all ranks)
+  if (!history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
+  return history->compute_vector(2);
 }
 
 /* ---------------------------------------------------------------------- */
