@@ -1,0 +1,220 @@
+"""Creep of a parallel-sided slab on a slope against the Nye profile (MODEL.md §8).
+
+Scene (see README.md): the jittered triangular lattice of examples/creep
+(creeplib.make_lattice, same beam law, damping, creep and creation settings,
+so the Glen law calibrated there, gamma_dot = 2 A tau^n, applies), periodic
+in x, bottom row frozen (no-slip bed), top surface free.  Gravity acts only
+along x (the slope-parallel component g_x = g sin(theta)); the normal
+component is left out (with a free surface it would only add a lithostatic
+pressure, which the calibration did not have either).  The shear stress at
+height z is then tau(z) = g_x M(z)/L_x, M(z) = mass above z, and the steady
+velocity is u(z) = int_0^z 2 A tau^n dz'.  For uniform areal density rho_A
+this is Nye's profile
+    u(z) = 2A/(n+1) (rho_A g_x)^n [H^(n+1) - (H - z)^(n+1)].
+
+Discrete bookkeeping: z = 0 at the frozen row, mobile rows k = 1..N at
+z_k = k h (h = sqrt(3)/2); the layer between rows k-1 and k carries the
+weight of rows k..N, so the continuum slab equivalent to the lattice has
+H = (N + 1/2) h and rho_A = M_mobile / (L_x N h) (each row owns a layer of
+thickness h).  The measured u_k is the slope of the centre of mass x(t) of
+row k over the steady window (unwrapped coordinates), error from batch means.
+"""
+
+import sys
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "creep"))
+
+from creeplib import (Params, coordination_max, loop_time, make_lattice,  # noqa: E402
+                      run_deck, thermo_table)
+
+# Calibration of examples/creep/README.md (m = 1, nu0 = 0.3, fixed series)
+A_CAL = 0.00762          # n fixed to 3: gamma_dot = 2 A tau^3
+N_CAL = 3.0
+PREF_FIT = 0.0156        # free fit: gamma_dot = 0.0156 tau^3.01
+N_FIT = 3.01
+
+
+@dataclass
+class Slab:
+    nx: int = 24
+    ny: int = 16             # rows including the frozen bed row
+    tau_b: float = 0.1       # basal shear stress rho_A g_x H (continuum)
+    T: float = 2000.0        # run time (time units)
+    t0: float = 200.0        # start of the steady window
+    ramp: float = 20.0       # gravity ramp time
+    nu0: float = 0.3
+    seed: int = 1
+    thermo_every: int = 500
+
+
+def params(s: Slab) -> Params:
+    return Params(nx=s.nx, ny=s.ny, nu0=s.nu0, m=1.0, seed=s.seed, ramp=s.ramp)
+
+
+def geometry(s: Slab, lat):
+    """Row masses, heights and the equivalent continuum slab."""
+    h = np.sqrt(3.0) / 2.0
+    N = s.ny - 1
+    mass = np.pi * lat["r"] ** 2                      # density/disc 1.0
+    mrow = mass.reshape(s.ny, s.nx).sum(axis=1)       # rows are contiguous id blocks
+    Lx = lat["Lx"]
+    M = mrow[1:].sum()
+    H = (N + 0.5) * h
+    rhoA = M / (Lx * N * h)
+    gx = s.tau_b / (rhoA * H)
+    z = np.arange(s.ny) * h
+    return dict(h=h, N=N, mrow=mrow, Lx=Lx, M=M, H=H, rhoA=rhoA, gx=gx, z=z)
+
+
+def deck(s: Slab, lat, geo):
+    p = params(s)
+    steps = int(round(s.T / p.dt))
+    return f"""# slab on a slope: Glen creep against Nye (examples/slab)
+dimension 2
+units si
+atom_style bpm/sphere
+boundary p f p
+newton on off
+comm_modify vel yes cutoff 3.0
+special_bonds lj 0 1 1 coul 1 1 1
+read_data data.lat
+set group all density/disc 1.0
+group bot type 2
+group mobile subtract all bot
+variable row atom floor((id-1)/{s.nx})+1
+compute rows all chunk/atom v_row nchunk once ids once compress no
+compute com all com/chunk rows
+pair_style icedem/contact
+pair_coeff * * {p.ks} {p.gamma_n}
+bond_style icedem/beam break energy
+bond_coeff 1 {p.ks} {p.kb} {p.smu} {p.bmu} {p.Ec}
+timestep {p.dt}
+fix nve mobile icedem/nve
+compute beams all icedem/beams
+variable t equal elapsed*dt
+variable gx equal {float(geo['gx'])!r}*ternary(v_t<{s.ramp!r},v_t/{s.ramp!r},1.0)
+fix grav mobile gravity v_gx vector 1 0 0
+fix creep all icedem/creep {p.nevery} seed {p.creep_seed} break {p.nu0} exponent {p.m} create {p.cnew} {p.rate} maxbeams {coordination_max(lat)}
+variable brittle equal c_beams[1]-f_creep[1]
+variable ymax equal bound(mobile,ymax)
+fix rowx all ave/time {s.thermo_every} 1 {s.thermo_every} c_com[1] mode vector file rows.dat
+thermo_style custom step v_t ke ebond c_beams[3] f_creep[1] f_creep[2] v_brittle v_ymax
+thermo_modify format float %.10g norm no
+thermo {s.thermo_every}
+run {steps}
+"""
+
+
+def predicted(geo, A2, n):
+    """Discrete steady profile u_k = sum_j h * A2 tau_j^n (A2 = 2A), tau_j = g M_{>=j}/Lx."""
+    above = np.cumsum(geo["mrow"][::-1])[::-1]        # mass of rows >= k
+    tau = geo["gx"] * above[1:] / geo["Lx"]           # layer between rows k-1 and k, k = 1..N
+    du = geo["h"] * A2 * tau ** n
+    return np.concatenate([[0.0], np.cumsum(du)]), tau
+
+
+def nye(z, geo, A, n):
+    H = geo["H"]
+    return 2 * A / (n + 1) * (geo["rhoA"] * geo["gx"]) ** n * (H ** (n + 1) - (H - z) ** (n + 1))
+
+
+def add_rows(th, path, ny, dt):
+    """Row centres of mass x(t) from the fix ave/time file into th as v_x<k> (k = row, 0 = bed),
+    on the thermo steps (both are written every thermo_every steps)."""
+    lines = [ln.split() for ln in Path(path).read_text().splitlines() if not ln.startswith("#")]
+    steps, xs, k = [], [], 0
+    while k < len(lines):
+        step, nrow = int(lines[k][0]), int(lines[k][1])
+        steps.append(step)
+        xs.append([float(v[1]) for v in lines[k + 1:k + 1 + nrow]])
+        k += 1 + nrow
+    steps, xs = np.array(steps), np.array(xs)
+    idx = np.searchsorted(steps, np.rint(th["Step"]).astype(int))
+    ok = (idx < len(steps)) & (steps[np.minimum(idx, len(steps) - 1)] == np.rint(th["Step"]))
+    for key in list(th):
+        th[key] = th[key][ok]
+    for r in range(ny):
+        th[f"v_x{r}"] = xs[idx[ok], r]
+
+
+def velocities(th, t0, nblocks=4):
+    t = th["v_t"]
+    sel = t >= t0
+    ks = sorted(int(c[3:]) for c in th if c.startswith("v_x"))
+    u, e = [], []
+    for k in ks:
+        x = th[f"v_x{k}"][sel]
+        tt = t[sel]
+        u.append(np.polyfit(tt, x, 1)[0])
+        bl = [np.polyfit(tt[b], x[b], 1)[0] for b in np.array_split(np.arange(len(tt)), nblocks)]
+        e.append(np.std(bl, ddof=1) / np.sqrt(nblocks))
+    return np.array(u), np.array(e)
+
+
+def fit_glen(geo, u):
+    """Fit A and n to the measured profile: unweighted least squares of the
+    discrete profile over rows 1..N (every row counts equally, like the max-deviation
+    measure), grid in n, linear in A."""
+    best = None
+    for n in np.linspace(1.0, 5.0, 801):
+        shape, _ = predicted(geo, 1.0, n)
+        A2 = np.dot(shape[1:], u[1:]) / np.dot(shape[1:], shape[1:])
+        r = np.sum((u[1:] - A2 * shape[1:]) ** 2)
+        if best is None or r < best[0]:
+            best = (r, n, A2)
+    return dict(n=float(best[1]), A=float(best[2] / 2), rms_rel=float(np.sqrt(best[0] / (len(u) - 1)) / u[-1]))
+
+
+def shape_deviation(z, u, H, n):
+    """max |u/u_s - (1 - (1 - z/H)^(n+1))| over the mobile rows (continuum Nye shape)."""
+    zz = np.asarray(z) / H
+    return float(np.max(np.abs(np.asarray(u) / u[-1] - (1 - (1 - zz) ** (n + 1)))))
+
+
+def run(s: Slab, workdir):
+    p = params(s)
+    lat = make_lattice(p)
+    geo = geometry(s, lat)
+    d = deck(s, lat, geo)
+    t0 = time.time()
+    out = run_deck(d, workdir, lat, timeout=7200)
+    wall = time.time() - t0
+    th = thermo_table(out)
+    add_rows(th, Path(workdir) / "rows.dat", s.ny, p.dt)
+    u, e = velocities(th, s.t0)
+    u_cal, tau = predicted(geo, 2 * A_CAL, N_CAL)
+    u_fitlaw, _ = predicted(geo, PREF_FIT, N_FIT)
+    fit = fit_glen(geo, u)
+    tmid = 0.5 * (s.t0 + s.T)
+    u1, _ = velocities({k: v[th["v_t"] <= tmid] for k, v in th.items()}, s.t0, nblocks=2)
+    u2, _ = velocities(th, tmid, nblocks=2)
+    u_fit, _ = predicted(geo, 2 * fit["A"], fit["n"])
+    us = u[-1]
+    res = dict(
+        slab=vars(s), nx=s.nx, ny=s.ny, N=geo["N"], H=geo["H"], rhoA=geo["rhoA"], gx=geo["gx"],
+        tau_b=float(tau[0]), z=geo["z"].tolist(), u=u.tolist(), u_err=e.tolist(),
+        u_half1=u1.tolist(), u_half2=u2.tolist(), tau_layers=tau.tolist(),
+        u_nye_cal=u_cal.tolist(), u_nye_fitlaw=u_fitlaw.tolist(), u_fit=u_fit.tolist(),
+        u_nye_continuum=nye(geo["z"], geo, A_CAL, N_CAL).tolist(),
+        dev_cal=float(np.max(np.abs(u - u_cal)) / us),
+        dev_fitlaw=float(np.max(np.abs(u - u_fitlaw)) / us),
+        dev_fit=float(np.max(np.abs(u - u_fit)) / us),
+        shape_dev_n3=shape_deviation(geo["z"], u, geo["H"], 3.0),
+        shape_dev_n1=shape_deviation(geo["z"], u, geo["H"], 1.0),
+        surface_ratio_cal=float(us / u_cal[-1]),
+        fit=fit,
+        basal_strain=float(u[1] / geo["h"] * s.T),
+        brittle=float(th["v_brittle"][-1]), creep_breaks=float(th["f_creep[1]"][-1]),
+        created=float(th["f_creep[2]"][-1]),
+        beams0=float(th["c_beams[3]"][0]), beams_end=float(th["c_beams[3]"][-1]),
+        beams_min=float(th["c_beams[3]"].min()), beams_max=float(th["c_beams[3]"].max()),
+        ymax0=float(th["v_ymax"][0]), ymax_end=float(th["v_ymax"][-1]),
+        loop_s=loop_time(out), wall_s=wall, natoms=len(lat["x"]),
+        steps=int(round(s.T / p.dt)))
+    return res, th

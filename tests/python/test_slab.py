@@ -1,0 +1,77 @@
+"""Slab on a slope with Glen creep against the Nye profile (issue 6, MODEL.md §8), reduced size.
+
+The scene of examples/slab (slablib.py): the creep-calibration lattice of
+examples/creep (24 discs periodic in x, here 16 rows: frozen bed row + 15
+mobile rows, H = 13.4), free top surface, gravity along x only, basal shear
+stress tau_b = 0.1, fix icedem/creep m = 1, nu0 = 0.3 (the calibrated
+gamma_dot = 2 A tau^n, A = 0.00762, n = 3).  The steady row velocities u(z)
+(slopes of the row centres of mass over t = 200-2500) are compared with
+the Nye profile for the calibrated A and n.
+
+Measured at this size (deterministic: one rank, fixed seeds; 30 s on one busy
+core): u_s / Nye = 0.858, normalised shape max deviation from 1 - (1 - z/H)^4
+= 0.116, profile fit n = 2.07 (rms 2 % of u_s), surface velocities of the two
+window halves within 6 %, no brittle break.  The full example reaches a max
+deviation of 5.6 % (u_s 4.8 % above Nye) only at 47 mobile rows; the deficit
+here is the basal layer (between the frozen row and the first mobile row),
+which shears at about half the calibrated rate, a loss of about 2h/H = 13 % of
+u_s (examples/slab/README.md).  Tolerances therefore:
+- u_s within 20 % of Nye with the calibrated A, n (a linear law with the same
+  basal rate would give twice the Nye n = 3 surface velocity, a 100 % error);
+- normalised shape within 0.15 of the n = 3 shape (measured 0.116, expected
+  to shrink with H; the n = 1 shape is 0.18 away from the measured one and up
+  to 0.25 from the n = 3 shape);
+- the n fitted to the profile in [1.6, 3.5] (rules out a linear, n = 1, profile;
+  measured 2.07 here, 2.55 at N = 47);
+- u increases with z (within 1 % of u_s: the top rows carry almost no stress);
+- steady: the two window halves give u_s within 12 %; creep only (no brittle
+  break), beam count within 2 % of the initial.
+Checked to fail: the same run with a linear creep law (m = 0, nu0 = 0.003,
+about the same rate at tau = 0.1) gives shape deviation 0.305, fitted n = 1.0
+and u_s / Nye = 1.21.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "examples" / "slab"))
+
+from slablib import Slab, run  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def slab(tmp_path_factory):
+    s = Slab(nx=24, ny=16, tau_b=0.1, T=2500.0, t0=200.0, thermo_every=1000)
+    res, _ = run(s, tmp_path_factory.mktemp("slab"))
+    print({k: res[k] for k in ("surface_ratio_cal", "dev_cal", "shape_dev_n3", "shape_dev_n1", "fit",
+                               "loop_s")})
+    return res
+
+
+def test_surface_velocity_against_nye(slab):
+    assert abs(slab["surface_ratio_cal"] - 1.0) < 0.20, slab["surface_ratio_cal"]
+
+
+def test_profile_shape_is_nye_like(slab):
+    assert slab["shape_dev_n3"] < 0.15, slab["shape_dev_n3"]
+    assert 1.6 <= slab["fit"]["n"] <= 3.5, slab["fit"]
+    assert slab["fit"]["rms_rel"] < 0.04, slab["fit"]
+
+
+def test_velocity_increases_with_height(slab):
+    u = np.asarray(slab["u"])
+    assert u[0] == pytest.approx(0.0, abs=1e-12)       # frozen bed
+    assert u[-1] > 0
+    assert np.all(np.diff(u) > -0.01 * u[-1]), np.diff(u) / u[-1]
+
+
+def test_steady_creep_flow(slab):
+    h1, h2 = slab["u_half1"][-1], slab["u_half2"][-1]
+    assert abs(h2 - h1) < 0.12 * slab["u"][-1], (h1, h2)
+    assert slab["brittle"] == 0
+    b0 = slab["beams0"]
+    assert slab["beams_min"] >= 0.98 * b0 and slab["beams_max"] <= 1.02 * b0
