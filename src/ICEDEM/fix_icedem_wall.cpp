@@ -315,6 +315,14 @@ void FixIcedemWall::contact(int i, int k, const Vec2 &d, const double *vw, bool 
 
 /* ---------------------------------------------------------------------- */
 
+// a disc outside the group (e.g. a dynamic group: off a friction patch)
+// does not touch this wall: its spring history must not wait for its return
+inline void FixIcedemWall::forget(int i)
+{
+  if (!friction) return;
+  for (int k = 0; k < nslot; k++) clear_slot(i, k);
+}
+
 void FixIcedemWall::post_force(int /*vflag*/)
 {
   double **x = atom->x;
@@ -334,7 +342,10 @@ void FixIcedemWall::post_force(int /*vflag*/)
     const double vwlo[2] = {dim == 0 ? vlo : 0.0, dim == 1 ? vlo : 0.0};
     const double vwhi[2] = {dim == 0 ? vhi : 0.0, dim == 1 ? vhi : 0.0};
     for (int i = 0; i < nlocal; i++) {
-      if (!(mask[i] & groupbit)) continue;
+      if (!(mask[i] & groupbit)) {
+        forget(i);
+        continue;
+      }
       const double r = radius[i];
       for (int side = 0; side < 2; side++) {
         if (!(side ? hashi : haslo)) continue;
@@ -359,7 +370,10 @@ void FixIcedemWall::post_force(int /*vflag*/)
   double vw[3] = {0.0, 0.0, 0.0};
 
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+    if (!(mask[i] & groupbit)) {
+      forget(i);
+      continue;
+    }
     int nc = 0;
     if (region->match(x[i][0], x[i][1], x[i][2]))
       nc = region->surface(x[i][0], x[i][1], x[i][2], radius[i]);

@@ -72,6 +72,7 @@ class FixIcedemWall : public Fix {
   void wall_positions(double &wlo, double &whi) const;
   void check_planes_in_box(double wlo, double whi);
   void clear_slot(int i, int k);
+  void forget(int i);
   void contact(int i, int k, const ICEDEM::Vec2 &d, const double *vw, bool update_history);
 };
 

@@ -571,3 +571,24 @@ fix w all icedem/wall ks 1 gamma 1 yplane 0 NULL
 """
     rc, out = run_lmp(deck_at, tmp_path / "at", check=False)
     assert rc != 0 and "requires atom attributes radius, omega and torque" in lammps_error(out)
+
+
+def test_history_forgotten_outside_the_group(tmp_path):
+    """A disc that leaves the fix group for one step (dynamic group, e.g. off
+    a friction patch) comes back with a fresh tangential spring: the wall's
+    tangential force restarts from ~0 instead of the stale spring force."""
+    L = _open(tmp_path, [[0.0, R * 0.96]])
+    L.commands_string(_gravity(0.0) + f"""
+variable on atom step!=2001
+group wet dynamic all var on every 1
+fix floor wet icedem/wall ks {KS} gamma 2.0 friction {MU} {KT} yplane 0.0 NULL
+fix push all addforce 2.0 0.0 0.0
+run 2000
+""")
+    fx_before = _fvec(L, "floor", 0)     # x force on the wall = friction load
+    L.command("run 2")                    # step 2001: out of the group; 2002: back
+    fx_after = _fvec(L, "floor", 0)
+    L.close()
+    # rolling without slipping under a push F at the centre: friction F/3
+    assert abs(fx_before) == pytest.approx(2.0 / 3.0, rel=0.05)
+    assert abs(fx_after) < 0.05 * abs(fx_before)
