@@ -261,6 +261,14 @@ void BondIcedemBeam::compute(int eflag, int vflag)
 
   // at the start of a run: warn about new beams between overlapping discs
   if (update->setupflag) {
+    tagint zmine = zerolen[0], zall = 0;
+    MPI_Allreduce(&zmine, &zall, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+    if (zall) {
+      tagint bmine = (zerolen[0] == zall) ? zerolen[1] : 0, ball = 0;
+      MPI_Allreduce(&bmine, &ball, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+      error->all(FLERR, "bond_style icedem/beam: beam between atoms {} and {} has zero length",
+                 zall < ball ? zall : ball, zall < ball ? ball : zall);
+    }
     bigint mine = noverlap, all = 0;
     double ovall = 0.0;
     MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -311,7 +319,7 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
     if (tag[a] > tag[b]) std::swap(a, b);
 
     double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
-    if (ref[ICEDEM::REF_L0] == 0.0) set_reference(n, i1, i2, a, b, ref);
+    if (ref[ICEDEM::REF_L0] == 0.0 && !set_reference(n, i1, i2, a, b, ref)) continue;
 
     // per-atom arrays read through their contiguous blocks (x[0] + 3 a, ...):
     // the same values, without one row-pointer load per array and atom
@@ -481,22 +489,33 @@ void BondIcedemBeam::repair()
    first sight of a beam: make it stress-free in the current configuration
 ------------------------------------------------------------------------- */
 
-void BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *ref)
+bool BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *ref)
 {
   // the twin entry of a beam through a periodic boundary may have set it already
   double *stored = history->ref(i1, history->bslot[n]);
   if (stored[ICEDEM::REF_L0] != 0.0) {
     memcpy(ref, stored, ICEDEM::REF_SIZE * sizeof(double));
-    return;
+    return true;
   }
   double **x = atom->x;
   double **quat = atom->quat;
   const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
   const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
   const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
-  if (!ICEDEM::beam_reference(d, za, zb, ref))
+  if (!ICEDEM::beam_reference(d, za, zb, ref)) {
+    // at the start of a run every rank reaches compute(): report it once,
+    // collectively, after the loop (error->one output can be lost in the
+    // abort on more than one rank); later in a run only this rank knows
+    if (update->setupflag) {
+      if (!zerolen[0]) {
+        zerolen[0] = atom->tag[a];
+        zerolen[1] = atom->tag[b];
+      }
+      return false;
+    }
     error->one(FLERR, "bond_style icedem/beam: beam between atoms {} and {} has zero length",
                atom->tag[a], atom->tag[b]);
+  }
   memcpy(stored, ref, ICEDEM::REF_SIZE * sizeof(double));
   history->share_reference(i1, history->bslot[n], i2);
   // a beam that joins overlapping discs holds them apart; if it breaks, the
@@ -509,6 +528,7 @@ void BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *
       if (ov > maxoverlap) maxoverlap = ov;
     }
   }
+  return true;
 }
 
 /* ----------------------------------------------------------------------

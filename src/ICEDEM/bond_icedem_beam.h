@@ -46,6 +46,7 @@ class BondIcedemBeam : public Bond {
   double *threshold;            // per type: energy, strain or stress at which a beam
                                 // breaks; with break no: the |strain| blow-up limit 1
   FixIcedemBeamHistory *history;
+  tagint zerolen[2] = {0, 0};   // a zero-length beam met during setup (reported collectively)
   bigint noverlap = 0;          // new beams between overlapping discs (warned at setup)
   double maxoverlap = 0.0;
   std::vector<tagint> ghostbreaks;    // (low, high) IDs of this step's breaks with a ghost end
@@ -61,7 +62,7 @@ class BondIcedemBeam : public Bond {
   void break_one(int n, int a, int b, int type, const ICEDEM::BeamResult &r,
                  const ICEDEM::Vec2 &d);
   void repair();
-  void set_reference(int n, int i1, int i2, int a, int b, double *ref);
+  bool set_reference(int n, int i1, int i2, int a, int b, double *ref);
   void tally(int a, int b, int nlocal, double ebond, const ICEDEM::Vec2 &fa,
              const ICEDEM::Vec2 &d);
 };
