@@ -75,6 +75,31 @@ special_bonds lj 0 1 1 coul 1 1 1
 """
 
 
+def ramp_deck(style, threshold, ks, kb, v=0.01, dt=0.01, nsteps=400, fmt="%.15g",
+              computes="", extra=""):
+    """Two discs (data.two, 1 m apart, one beam): disc 1 held, disc 2 moved at
+    speed v, so eps(step) = v*step*dt; thermo every step of step, v_eps,
+    ebond and c_beams[1..3].  ``computes`` goes after compute icedem/beams,
+    ``extra`` just before the run."""
+    return deck_header(cutoff=3.0, boundary="f f p") + f"""read_data data.two
+set group all density/disc 1.0
+pair_style zero 1.0
+pair_coeff * *
+bond_style icedem/beam {style}
+bond_coeff 1 {ks} {kb} 0.0 0.0 {threshold!r}
+group mover id 2
+fix 1 mover move linear {v} 0.0 0.0
+variable eps equal (x[2]-x[1]-1.0)/1.0
+compute beams all icedem/beams
+{computes}thermo_style custom step v_eps ebond c_beams[1] c_beams[2] c_beams[3]
+thermo_modify format float {fmt}
+thermo 1
+timestep {dt}
+{extra}
+run {nsteps}
+"""
+
+
 def set_quat_angles(phi):
     """LAMMPS commands that set disc rotations phi (radians) by atom ID."""
     out = []

@@ -7,8 +7,8 @@ import os
 import numpy as np
 import pytest
 
-from icedem_testlib import (deck_header, lammps, lammps_error, run_lmp, thermo, thermo_lines,
-                            write_data)
+from icedem_testlib import (deck_header, lammps, lammps_error, ramp_deck, run_lmp, thermo,
+                            thermo_lines, write_data)
 from lattice_gen import write_lattice
 
 KS, KB = 100.0, 10.0
@@ -21,27 +21,13 @@ def _two(tmp_path):
 
 
 def _ramp_deck(style, threshold, v=0.01, dt=0.01, nsteps=400, extra=""):
-    # disc 1 held, disc 2 moved at speed v: eps(step) = v*step*dt/l0 (l0 = 1)
-    return deck_header(cutoff=3.0, boundary="f f p") + f"""read_data data.two
-set group all density/disc 1.0
-pair_style zero 1.0
-pair_coeff * *
-bond_style icedem/beam {style}
-bond_coeff 1 {KS} {KB} 0.0 0.0 {threshold!r}
-group mover id 2
-fix 1 mover move linear {v} 0.0 0.0
-variable eps equal (x[2]-x[1]-1.0)/1.0
-compute beams all icedem/beams
-compute brk all icedem/breaks
-dump e all local 1 dump.brk c_brk[*]
-dump_modify e format float %.17g
-thermo_style custom step v_eps ebond {H}[1] {H}[2] {H}[3]
-thermo_modify format float %.17g
-thermo 1
-timestep {dt}
-{extra}
-run {nsteps}
-"""
+    # disc 1 held, disc 2 moved at speed v: eps(step) = v*step*dt/l0 (l0 = 1),
+    # with the break events dumped every step
+    return ramp_deck(style, threshold, KS, KB, v=v, dt=dt, nsteps=nsteps, fmt="%.17g",
+                     computes="compute brk all icedem/breaks\n"
+                              "dump e all local 1 dump.brk c_brk[*]\n"
+                              "dump_modify e format float %.17g\n",
+                     extra=extra)
 
 
 def _events(path):

@@ -6,31 +6,17 @@ import re
 import numpy as np
 import pytest
 
-from icedem_testlib import deck_header, lammps, run_lmp, thermo, thermo_lines, write_data
+from icedem_testlib import (deck_header, lammps, ramp_deck, run_lmp, thermo, thermo_lines,
+                            write_data)
 from lattice_gen import write_lattice
 
 KS, KB = 100.0, 10.0
 H = "c_beams"
 
 
-def _ramp_deck(style, threshold, v=0.01, dt=0.01, nsteps=400):
+def _ramp_deck(style, threshold, **kw):
     # disc 1 is held, disc 2 is moved at constant speed: eps(step) = v*step*dt/l0
-    return deck_header(cutoff=3.0, boundary="f f p") + f"""read_data data.two
-set group all density/disc 1.0
-pair_style zero 1.0
-pair_coeff * *
-bond_style icedem/beam {style}
-bond_coeff 1 {KS} {KB} 0.0 0.0 {threshold!r}
-group mover id 2
-fix 1 mover move linear {v} 0.0 0.0
-variable eps equal (x[2]-x[1]-1.0)/1.0
-compute beams all icedem/beams
-thermo_style custom step v_eps ebond {H}[1] {H}[2] {H}[3]
-thermo_modify format float %.15g
-thermo 1
-timestep {dt}
-run {nsteps}
-"""
+    return ramp_deck(style, threshold, KS, KB, **kw)
 
 
 @pytest.mark.parametrize("criterion", ["energy", "strain"])
