@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from icedem.io import read_thermo
 from icedem.lattice import delaunay_beams
 from icedem.runtime import lmp_command
 
@@ -230,20 +231,7 @@ def run_deck(deck, workdir, lat, timeout=3600, log="log.lammps"):
 
 def thermo_table(output):
     """The last thermo block: dict column -> array."""
-    lines = output.splitlines()
-    starts = [k for k, s in enumerate(lines) if s.strip().startswith("Step ")]
-    k = starts[-1]
-    cols = lines[k].split()
-    rows = []
-    for s in lines[k + 1:]:
-        parts = s.split()
-        if len(parts) != len(cols):
-            break
-        try:
-            rows.append([float(v) for v in parts])
-        except ValueError:
-            break
-    a = np.array(rows)
+    cols, a = read_thermo(output)[-1]
     return {c: a[:, i] for i, c in enumerate(cols)}
 
 

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["ColumnError", "DumpFrame", "iter_dump", "read_dump", "universe",
+__all__ = ["ColumnError", "DumpFrame", "iter_dump", "read_dump", "read_thermo", "universe",
            "read_dump_local", "read_break_events", "read_beams",
            "BREAK_EVENT_COLUMNS", "BEAM_COLUMNS"]
 
@@ -342,3 +342,31 @@ def read_beams(path, frame=-1, names=None):
         if c not in cols:
             raise ColumnError(c, cols, path)
     return _structured(cols, rows, step)
+
+
+def read_thermo(text):
+    """Thermo blocks of a LAMMPS screen output or log (the text, not a path):
+    a list of (column names, 2D float array), one per run.  A block starts at
+    a line beginning with ``Step`` and ends at the first line that is not a
+    row of as many numbers."""
+    blocks = []
+    lines = text.splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k].strip().startswith("Step "):
+            cols = lines[k].split()
+            rows = []
+            k += 1
+            while k < len(lines):
+                parts = lines[k].split()
+                if len(parts) != len(cols):
+                    break
+                try:
+                    rows.append([float(p) for p in parts])
+                except ValueError:
+                    break
+                k += 1
+            blocks.append((cols, np.array(rows)))
+        else:
+            k += 1
+    return blocks

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from icedem.io import read_thermo
 from icedem.runtime import lammps, lmp_command, mpirun_command  # noqa: F401
 
 
@@ -134,28 +135,8 @@ def lammps_error(output):
 
 
 def thermo(output):
-    """Parse all thermo blocks: list of (column names, 2d array of strings->float)."""
-    blocks = []
-    lines = output.splitlines()
-    k = 0
-    while k < len(lines):
-        if lines[k].strip().startswith("Step "):
-            cols = lines[k].split()
-            rows = []
-            k += 1
-            while k < len(lines):
-                parts = lines[k].split()
-                if len(parts) != len(cols):
-                    break
-                try:
-                    rows.append([float(p) for p in parts])
-                except ValueError:
-                    break
-                k += 1
-            blocks.append((cols, np.array(rows)))
-        else:
-            k += 1
-    return blocks
+    """Parse all thermo blocks: list of (column names, 2d array of floats)."""
+    return read_thermo(output)
 
 
 def thermo_lines(output):
