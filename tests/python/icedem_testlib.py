@@ -101,6 +101,24 @@ run {nsteps}
 """
 
 
+def fracture_setup(read="read_data ../data.lat"):
+    """A periodic lattice (lattice_gen.write_lattice) that fractures: contact
+    pair style, energy-threshold beams (E_c = 0.02), fixed neighbour
+    rebuilds (every 20 steps) and no atom sorting, so runs on 1 and 2 ranks
+    and restarts compare exactly."""
+    return deck_header(cutoff=3.0, boundary="p p p") + read + "\n" + """set group all density/disc 1.0
+atom_modify sort 0 0.0
+pair_style icedem/contact
+pair_coeff * * 100.0 0.2
+bond_style icedem/beam
+bond_coeff 1 100.0 10.0 0.5 0.05 0.02
+fix 1 all icedem/nve
+timestep 0.005
+neighbor 0.3 bin
+neigh_modify every 20 delay 0 check no
+"""
+
+
 def set_quat_angles(phi):
     """LAMMPS commands that set disc rotations phi (radians) by atom ID."""
     out = []

@@ -7,8 +7,8 @@ import os
 import numpy as np
 import pytest
 
-from icedem_testlib import (deck_header, lammps, lammps_error, ramp_deck, run_lmp, thermo,
-                            thermo_lines, write_data)
+from icedem_testlib import (deck_header, fracture_setup, lammps, lammps_error, ramp_deck,
+                            run_lmp, thermo, thermo_lines, write_data)
 from lattice_gen import write_lattice
 
 KS, KB = 100.0, 10.0
@@ -171,18 +171,7 @@ def test_events_dropped_after_invocation(tmp_path):
 
 
 def _frac_deck(nsteps, extra="", every=50):
-    return deck_header(cutoff=3.0, boundary="p p p") + f"""read_data ../data.lat
-set group all density/disc 1.0
-atom_modify sort 0 0.0
-pair_style icedem/contact
-pair_coeff * * 100.0 0.2
-bond_style icedem/beam
-bond_coeff 1 100.0 10.0 0.5 0.05 0.02
-fix 1 all icedem/nve
-timestep 0.005
-neighbor 0.3 bin
-neigh_modify every 20 delay 0 check no
-compute beams all icedem/beams
+    return fracture_setup() + f"""compute beams all icedem/beams
 compute brk all icedem/breaks
 compute bl all property/local batom1 batom2
 compute nb all property/atom nbonds

@@ -6,8 +6,8 @@ import re
 import numpy as np
 import pytest
 
-from icedem_testlib import (deck_header, lammps, ramp_deck, run_lmp, thermo, thermo_lines,
-                            write_data)
+from icedem_testlib import (deck_header, fracture_setup, lammps, ramp_deck, run_lmp, thermo,
+                            thermo_lines, write_data)
 from lattice_gen import write_lattice
 
 KS, KB = 100.0, 10.0
@@ -89,18 +89,7 @@ run 5
 
 
 def _fracture_deck(nsteps, extra="", read="read_data ../data.lat", every=50):
-    return deck_header(cutoff=3.0, boundary="p p p") + f"""{read}
-set group all density/disc 1.0
-atom_modify sort 0 0.0
-pair_style icedem/contact
-pair_coeff * * 100.0 0.2
-bond_style icedem/beam
-bond_coeff 1 100.0 10.0 0.5 0.05 0.02
-fix 1 all icedem/nve
-timestep 0.005
-neighbor 0.3 bin
-neigh_modify every 20 delay 0 check no
-compute bl all property/local batom1 batom2
+    return fracture_setup(read) + f"""compute bl all property/local batom1 batom2
 compute beams all icedem/beams
 thermo_style custom step ebond epair ke press {H}[1] {H}[2] {H}[3]
 thermo_modify format float %.10g
