@@ -16,7 +16,7 @@ FixStyle(icedem/buoyancy,FixIcedemBuoyancy);
 
 namespace LAMMPS_NS {
 
-// Buoyancy and water drag on discs below a water level (MODEL.md §4).
+// Buoyancy and water drag on discs below a water level (doc/model.md §4).
 class FixIcedemBuoyancy : public Fix {
  public:
   FixIcedemBuoyancy(class LAMMPS *, int, char **);

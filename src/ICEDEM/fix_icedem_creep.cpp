@@ -4,7 +4,7 @@
 
    fix icedem/creep: probabilistic sub-threshold breaking of beams and
    re-creation of stress-free beams between close unbonded discs
-   (MODEL.md §3, viscous part).  Documentation: doc/fix_icedem_creep.md.
+   (doc/model.md §3, viscous part).  Documentation: doc/fix_icedem_creep.md.
 
    Every decision depends only on (lower atom ID, higher ID, step, seed)
    through a counter-based hash and on arithmetic done in atom-ID order, so

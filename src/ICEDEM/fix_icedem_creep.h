@@ -24,7 +24,7 @@ class FixIcedemBeamHistory;
 // fix ID group icedem/creep N seed SEED [break NU0] [exponent M]
 //                             [create CNEW RATE] [maxbeams NB] [btype T]
 //
-// Viscous part of the ICEDEM model (MODEL.md §3): every N steps each active
+// Viscous part of the ICEDEM model (doc/model.md §3): every N steps each active
 // beam breaks with probability 1 - exp(-nu N dt), nu = nu0 (E/E_c)^m, and
 // unbonded pairs of the group with d <= CNEW (r1 + r2) form a new stress-free
 // beam with probability 1 - exp(-RATE N dt), at most NB beams per disc.

@@ -2,7 +2,7 @@
    ICEDEM - discrete-element glacial ice for LAMMPS
    Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
 
-   icedem/create_beams: Delaunay beams with the C rule (MODEL.md section 6).
+   icedem/create_beams: Delaunay beams with the C rule (doc/model.md section 6).
 
    Why not compute voronoi/atom (VORONOI package, voro++)?  It works in 2d,
    but it clips every cell at the box faces of non-periodic dimensions.  Two
@@ -178,7 +178,7 @@ void IcedemCreateBeams::command(int narg, char **arg)
   if (C > 2.0 && comm->me == 0)
     error->warning(FLERR,
                    "icedem/create_beams: C = {} > 2 may join discs across a disc between them "
-                   "(MODEL.md section 6)",
+                   "(doc/model.md section 6)",
                    C);
   if (domain->dimension != 2)
     error->all(FLERR, "icedem/create_beams requires a 2d simulation (dimension 2)");

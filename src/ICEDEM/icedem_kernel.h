@@ -2,7 +2,7 @@
    ICEDEM - discrete-element glacial ice for LAMMPS
    Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
 
-   The beam and contact force laws of the model (shared/MODEL.md §2, §4),
+   The beam and contact force laws of the model (doc/model.md §2, §4),
    free of any LAMMPS type, so that the bond, pair and wall styles share one
    implementation and the C++ unit tests can check it on its own.
 
@@ -170,7 +170,7 @@ inline void beam_force(const BeamCoeff &c, const double *ref, const Vec2 &d, con
   out.energy = 0.5 * c.ks * eps * eps + 0.5 * c.kb * (tha * tha + thb * thb);
 }
 
-// ---- the breaking measure (MODEL.md §3) ------------------------------------
+// ---- the breaking measure (doc/model.md §3) ------------------------------------
 //
 // The quantity compared with a beam's threshold, by criterion: elastic energy
 // (Eq. 1), axial strain, the largest tensile fibre stress of a beam of width
@@ -290,7 +290,7 @@ ICEDEM_INLINE void beam_block(const BeamBlockIn &__restrict in, BeamBlockOut &__
   }
 }
 
-// ---- creep (MODEL.md §6): probability of an event in a check interval ------
+// ---- creep (doc/model.md §3): probability of an event in a check interval ------
 //
 // p = 1 - exp(-x) for an event rate nu over a time dt, x = nu dt >= 0.  Creep
 // rates are small per check (x << 1), so small x take the series
@@ -302,7 +302,7 @@ inline double event_probability(double x)
   return -std::expm1(-x);
 }
 
-// ---- contact (MODEL.md §4): the repulsive part of the beam law ------------
+// ---- contact (doc/model.md §4): the repulsive part of the beam law ------------
 
 struct ContactCoeff {
   double ks;     // same axial stiffness as the beam
@@ -325,7 +325,7 @@ inline bool contact_force(const ContactCoeff &c, double R, const Vec2 &d, const 
   return true;
 }
 
-// ---- tangential Coulomb friction (MODEL.md §4, an option) -----------------
+// ---- tangential Coulomb friction (doc/model.md §4, an option) -----------------
 //
 // Spring-slider of Cundall & Strack in 2D.  The tangent of a contact is
 // s = r rotated by +90 deg (r = unit vector from disc a to disc b), so the

@@ -3,7 +3,7 @@
    Copyright (C) 2026 the ICEDEM developers. GPL-2.0-or-later, see LICENSE.
 
    Unit tests of the beam and contact force laws in icedem_kernel.h on
-   their own (no LAMMPS).  Reference: shared/MODEL.md §2 and §4.
+   their own (no LAMMPS).  Reference: doc/model.md §2 and §4.
 
    Energy of a beam: E = 1/2 ks eps^2 + 1/2 kb (th_a^2 + th_b^2) with
    eps = (l - l0)/l0 and th_k = phi_k - alpha - beta_k.  Everything below is
