@@ -64,7 +64,32 @@ BondIcedemBeam::~BondIcedemBeam()
     memory->destroy(threshold);
     delete[] coeffs;
   }
-  if (modify && modify->get_fix_by_id(HISTORY_ID)) modify->delete_fix(HISTORY_ID);
+  // the beam history fix stays: a bond_style command given again (another
+  // break mode, say) keeps every beam's reference state
+}
+
+/* ----------------------------------------------------------------------
+   the internal fix that holds the beams' reference state.  Made by the
+   bond_style command, also before the box exists (bond_style before
+   read_data, so that read_data ... fix ICEDEM_BEAM_HISTORY NULL IcedemBeams
+   can fill it): LAMMPS allows only a few fix styles before the box, so the
+   box flag is raised for the moment of its creation (the fix needs no box).
+   After read_restart the style is made without settings(): init_style()
+   calls this.
+------------------------------------------------------------------------- */
+
+FixIcedemBeamHistory *BondIcedemBeam::ensure_history()
+{
+  auto fix = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
+  if (!fix) {
+    const int box = domain->box_exist;
+    domain->box_exist = 1;
+    fix = dynamic_cast<FixIcedemBeamHistory *>(
+        modify->add_fix(fmt::format("{} all {}", HISTORY_ID, HISTORY_ID)));
+    domain->box_exist = box;
+  }
+  if (!fix) error->all(FLERR, "bond_style icedem/beam could not create its history fix");
+  return fix;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -114,6 +139,7 @@ void BondIcedemBeam::settings(int narg, char **arg)
       error->all(FLERR, "Unknown bond_style icedem/beam keyword: {}", arg[iarg]);
     }
   }
+  history = ensure_history();
 }
 
 /* ----------------------------------------------------------------------
@@ -213,11 +239,7 @@ void BondIcedemBeam::init_style()
       for (int t = 1; t <= atom->nbondtypes; t++) threshold[t] *= 1.0 + rel;
   }
 
-  history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
-  if (!history)
-    history = dynamic_cast<FixIcedemBeamHistory *>(
-        modify->add_fix(fmt::format("{} all {}", HISTORY_ID, HISTORY_ID)));
-  if (!history) error->all(FLERR, "bond_style icedem/beam could not create its history fix");
+  history = ensure_history();
 
   // longest reference length per type, cached for Comm::get_comm_cutoff()
   const int ntypes = atom->nbondtypes;
@@ -686,6 +708,7 @@ double BondIcedemBeam::equilibrium_distance(int i)
 
 void BondIcedemBeam::write_restart(FILE *fp)
 {
+  write_restart_settings(fp);
   const int n = atom->nbondtypes + 1;
   fwrite(&ks[1], sizeof(double), n - 1, fp);
   fwrite(&kb[1], sizeof(double), n - 1, fp);
@@ -698,6 +721,7 @@ void BondIcedemBeam::write_restart(FILE *fp)
 
 void BondIcedemBeam::read_restart(FILE *fp)
 {
+  read_restart_settings(fp);
   allocate();
   const int n = atom->nbondtypes;
   if (comm->me == 0) {
@@ -716,6 +740,25 @@ void BondIcedemBeam::read_restart(FILE *fp)
     coeffs[i] = {ks[i], kb[i], smu[i], bmu[i]};
     setflag[i] = 1;
   }
+}
+
+/* ----------------------------------------------------------------------
+   the bond_style keywords (read_restart restores the style without calling
+   settings()): every keyword of settings() must be written here
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::write_restart_settings(FILE *fp)
+{
+  fwrite(&criterion, sizeof(int), 1, fp);
+}
+
+void BondIcedemBeam::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &criterion, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&criterion, 1, MPI_INT, 0, world);
+  if (criterion < BREAK_NONE || criterion > BREAK_STRESS)
+    error->all(FLERR, "bond_style icedem/beam: restart file holds an unknown break mode {}",
+               criterion);
 }
 
 /* ---------------------------------------------------------------------- */

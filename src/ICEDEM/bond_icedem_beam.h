@@ -32,6 +32,8 @@ class BondIcedemBeam : public Bond {
   double equilibrium_distance(int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
   void write_data(FILE *) override;
   double single(int, double, int, int, double &) override;
   void *extract(const char *, int &) override;
@@ -61,6 +63,7 @@ class BondIcedemBeam : public Bond {
   bigint nrepaired;                   // copies broken by the repair on this rank
 
   void allocate();
+  FixIcedemBeamHistory *ensure_history();
   template <int EVFLAG, bool DAMP, int CRIT> void eval();
   template <int EVFLAG, bool DAMP, int CRIT>
   void slow_beam(int n, int a, int b, const ICEDEM::BeamBlockIn &in, int k, double *ben);

@@ -18,8 +18,10 @@
 
 #include "icedem_kernel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -35,8 +37,10 @@ FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
     nbroken_step(0), laststep(-1), nbroken_pending(0)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix ICEDEM_BEAM_HISTORY command (internal fix)");
+  // before read_data (bond_style given first, so that read_data can fill the
+  // IcedemBeams section) the bonds per atom are not known yet: the slots
+  // follow atom->bond_per_atom whenever the per-atom arrays grow
   nslot = atom->bond_per_atom;
-  if (nslot <= 0) error->all(FLERR, "bond_style icedem/beam needs bonds per atom > 0");
 
   restart_peratom = 1;
   restart_global = 1;
@@ -46,6 +50,7 @@ FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   maxexchange = 1 + nslot * NHIST;
+  wd_section = 1;
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -78,11 +83,31 @@ int FixIcedemBeamHistory::setmask()
 
 void FixIcedemBeamHistory::init()
 {
-  if (atom->bond_per_atom != nslot)
-    error->all(FLERR,
-               "bond_style icedem/beam: bonds per atom changed from {} to {} after the beam "
-               "history was created; set extra/bond/per/atom before the first run",
-               nslot, atom->bond_per_atom);
+  datarec.clear();    // a later set_arrays() is for a new atom, not one of read_data's
+  datarec.shrink_to_fit();
+  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
+  if (nslot <= 0) error->all(FLERR, "bond_style icedem/beam needs bonds per atom > 0");
+}
+
+/* ----------------------------------------------------------------------
+   n slots per atom (bonds per atom grew, e.g. read_data after the history
+   was created): the per-atom rows are laid out anew, slots kept
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::set_slots(int n)
+{
+  if (n <= nslot) return;
+  const int nmax = atom->nmax;
+  double **old = hist;
+  hist = nullptr;
+  memory->create(hist, nmax > 0 ? nmax : 1, n * NHIST, "icedem/beam:hist");
+  for (int i = 0; i < nmax; i++) {
+    memset(hist[i], 0, n * NHIST * sizeof(double));
+    if (old && nslot > 0) memcpy(hist[i], old[i], nslot * NHIST * sizeof(double));
+  }
+  memory->destroy(old);
+  nslot = n;
+  maxexchange = 1 + nslot * NHIST;
 }
 
 /* ----------------------------------------------------------------------
@@ -248,17 +273,31 @@ void FixIcedemBeamHistory::post_neighbor()
 
 void FixIcedemBeamHistory::grow_arrays(int nmax)
 {
-  memory->grow(hist, nmax, nslot * NHIST, "icedem/beam:hist");
+  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
+  if (nslot > 0) memory->grow(hist, nmax, nslot * NHIST, "icedem/beam:hist");
 }
 
 void FixIcedemBeamHistory::copy_arrays(int i, int j, int /*delflag*/)
 {
-  memcpy(hist[j], hist[i], nslot * NHIST * sizeof(double));
+  if (nslot > 0) memcpy(hist[j], hist[i], nslot * NHIST * sizeof(double));
 }
 
 void FixIcedemBeamHistory::set_arrays(int i)
 {
-  memset(hist[i], 0, nslot * NHIST * sizeof(double));
+  if (nslot > 0) memset(hist[i], 0, nslot * NHIST * sizeof(double));
+  if (datarec.empty() || i >= atom->nlocal) return;
+  if (!datarec_sorted) {
+    std::stable_sort(datarec.begin(), datarec.end(),
+                     [](const DataRecord &p, const DataRecord &q) { return p.self < q.self; });
+    datarec_sorted = true;
+  }
+  const tagint self = atom->tag[i];
+  auto it = std::lower_bound(datarec.begin(), datarec.end(), self,
+                             [](const DataRecord &p, tagint t) { return p.self < t; });
+  for (int m = 0; it != datarec.end() && it->self == self && m < nslot; ++it, ++m) {
+    hist[i][m * NHIST + HTAG] = (double) it->partner;
+    memcpy(ref(i, m), it->ref, sizeof(it->ref));
+  }
 }
 
 int FixIcedemBeamHistory::pack_exchange(int i, double *buf)
@@ -360,6 +399,28 @@ bool FixIcedemBeamHistory::break_beam(int n, int a, int b)
     clear_special_bits(i, partner);
   }
   return low_owned;
+}
+
+/* ---------------------------------------------------------------------- */
+
+bool FixIcedemBeamHistory::break_pair(tagint lo, tagint hi)
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  const tagint ids[2] = {lo, hi};
+  for (int e = 0; e < 2; e++) {
+    const int i = atom->map(ids[e]);
+    if (i < 0 || i >= nlocal) continue;
+    for (int n = firstentry[i]; n < nbondlist && bondlist[n][0] == i; n++) {
+      if (bondlist[n][2] <= 0 || tag[bondlist[n][1]] != ids[1 - e]) continue;
+      int a = bondlist[n][0], b = bondlist[n][1];
+      if (tag[a] > tag[b]) std::swap(a, b);
+      return break_beam(n, a, b);
+    }
+  }
+  return false;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -508,4 +569,138 @@ void FixIcedemBeamHistory::restart(char *buf)
   // the total is kept on rank 0 only, so the global sum stays right
   const double *list = (const double *) buf;
   nbroken_total = (comm->me == 0) ? (bigint) list[0] : 0;
+}
+
+/* ----------------------------------------------------------------------
+   data files.  write_data writes section IcedemBeams (LAMMPS' fix data
+   sections); read_data reads it with the keyword
+     read_data FILE fix ICEDEM_BEAM_HISTORY NULL IcedemBeams
+   after bond_style icedem/beam (given before read_data).  One line for
+   each bond of the Bonds section (the same selection as write_data's: type
+   not 0, written by the lower ID): lower ID, higher ID, l0 and the beam's
+   rest direction at each end in the lab frame, z_k u_k.  l0 = 0 marks a
+   beam not evaluated yet.  Data files of atom_style bpm/sphere do not hold
+   the discs' orientations and read_data sets them to the identity, so the
+   lab frame is the body frame after reading.
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::write_data_section_size(int /*mth*/, int &nx, int &ny)
+{
+  const tagint *tag = atom->tag;
+  nx = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < atom->num_bond[i]; m++)
+      if (atom->bond_type[i][m] != 0 && atom->bond_atom[i][m] > tag[i]) nx++;
+  ny = 2 + ICEDEM::REF_SIZE;
+}
+
+void FixIcedemBeamHistory::write_data_section_pack(int /*mth*/, double **buf)
+{
+  const tagint *tag = atom->tag;
+  double **quat = atom->quat;
+  int n = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < atom->num_bond[i]; m++) {
+      const tagint partner = atom->bond_atom[i][m];
+      if (atom->bond_type[i][m] == 0 || partner <= tag[i]) continue;
+      buf[n][0] = ubuf(tag[i]).d;
+      buf[n][1] = ubuf(partner).d;
+      for (int q = 0; q < ICEDEM::REF_SIZE; q++) buf[n][2 + q] = 0.0;
+      const double *r = ref(i, m);
+      const int j = atom->map(partner);    // any image: only its orientation is used
+      if (r[ICEDEM::REF_L0] > 0.0 && hist[i][m * NHIST + HTAG] == (double) partner && j >= 0) {
+        // atom i has the lower ID (disc a)
+        const ICEDEM::Vec2 za = ICEDEM::rot_from_quat(quat[i][0], quat[i][3]);
+        const ICEDEM::Vec2 zb = ICEDEM::rot_from_quat(quat[j][0], quat[j][3]);
+        const ICEDEM::Vec2 ua =
+            ICEDEM::cmul(za, ICEDEM::Vec2(r[ICEDEM::REF_UA_C], r[ICEDEM::REF_UA_S]));
+        const ICEDEM::Vec2 ub =
+            ICEDEM::cmul(zb, ICEDEM::Vec2(r[ICEDEM::REF_UB_C], r[ICEDEM::REF_UB_S]));
+        buf[n][2 + ICEDEM::REF_L0] = r[ICEDEM::REF_L0];
+        buf[n][2 + ICEDEM::REF_UA_C] = ua.x();
+        buf[n][2 + ICEDEM::REF_UA_S] = ua.y();
+        buf[n][2 + ICEDEM::REF_UB_C] = ub.x();
+        buf[n][2 + ICEDEM::REF_UB_S] = ub.y();
+      }
+      n++;
+    }
+}
+
+void FixIcedemBeamHistory::write_data_section_keyword(int /*mth*/, FILE *fp)
+{
+  utils::print(fp, "\n{} # id1 id2 l0 u1_c u1_s u2_c u2_s: beam rest state, lab frame "
+               "(read_data FILE fix {} NULL {})\n\n", DATA_SECTION, id, DATA_SECTION);
+}
+
+void FixIcedemBeamHistory::write_data_section(int /*mth*/, FILE *fp, int n, double **buf,
+                                              int /*index*/)
+{
+  for (int k = 0; k < n; k++)
+    utils::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n",
+                 (tagint) ubuf(buf[k][0]).i, (tagint) ubuf(buf[k][1]).i, buf[k][2], buf[k][3],
+                 buf[k][4], buf[k][5], buf[k][6]);
+}
+
+bigint FixIcedemBeamHistory::read_data_skip_lines(char * /*keyword*/)
+{
+  // one line per bond of the file (read_data of a single file: its header's count)
+  return atom->nbonds;
+}
+
+void FixIcedemBeamHistory::read_data_section(char *keyword, int n, char *buf, tagint id_offset)
+{
+  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
+  const int nlocal = atom->nlocal;
+  int missing = 0;
+  tagint miss[2] = {0, 0};
+  for (int k = 0; k < n; k++) {
+    char *next = strchr(buf, '\n');
+    if (next) *next = '\0';
+    const auto words = utils::split_words(utils::trim_comment(buf));
+    if ((int) words.size() != 2 + ICEDEM::REF_SIZE)
+      error->one(FLERR, "read_data: section {} needs {} values per line (id1 id2 l0 u1_c u1_s "
+                 "u2_c u2_s), got {}: '{}'", keyword, 2 + ICEDEM::REF_SIZE, words.size(), buf);
+    const tagint id1 = utils::tnumeric(FLERR, words[0], false, lmp) + id_offset;
+    const tagint id2 = utils::tnumeric(FLERR, words[1], false, lmp) + id_offset;
+    double v[ICEDEM::REF_SIZE];
+    for (int q = 0; q < ICEDEM::REF_SIZE; q++) v[q] = utils::numeric(FLERR, words[2 + q], false, lmp);
+    const tagint ids[2] = {MIN(id1, id2), MAX(id1, id2)};
+    if (id1 > id2) {    // the ends' roles follow the IDs
+      std::swap(v[ICEDEM::REF_UA_C], v[ICEDEM::REF_UB_C]);
+      std::swap(v[ICEDEM::REF_UA_S], v[ICEDEM::REF_UB_S]);
+    }
+    for (int e = 0; e < 2; e++) {
+      const int i = atom->map(ids[e]);
+      if (i < 0 || i >= nlocal) continue;
+      const tagint partner = ids[1 - e];
+      // read_data reads fix sections in its first pass, before it stores the
+      // bonds: take the next free slot; the first neighbour build aligns the
+      // slots with the atom's bonds by partner ID (align_slots)
+      double *h = hist[i];
+      int m = -1;
+      for (int q = 0; q < nslot && m < 0; q++)
+        if (h[q * NHIST + HTAG] == 0.0 || h[q * NHIST + HTAG] == (double) partner) m = q;
+      if (m < 0) {
+        if (!missing) {
+          miss[0] = ids[0];
+          miss[1] = ids[1];
+        }
+        missing++;
+        continue;
+      }
+      h[m * NHIST + HTAG] = (double) partner;
+      memcpy(ref(i, m), v, sizeof(v));
+      DataRecord rec;
+      rec.self = ids[e];
+      rec.partner = partner;
+      memcpy(rec.ref, v, sizeof(v));
+      datarec.push_back(rec);
+      datarec_sorted = false;
+    }
+    buf = next + 1;
+  }
+  if (missing)
+    error->one(FLERR, "read_data: section {} has more beams for atom {} or {} than it has bond "
+               "slots ({} such lines); is the section from another data file?", keyword, miss[0],
+               miss[1], missing);
 }

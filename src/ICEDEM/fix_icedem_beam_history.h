@@ -71,6 +71,16 @@ class FixIcedemBeamHistory : public Fix {
   int maxsize_restart() override;
   double memory_usage() override;
 
+  // data files: section IcedemBeams, one line per beam (lower ID, higher ID,
+  // l0, the end directions at both ends in the lab frame)
+  void write_data_section_size(int, int &, int &) override;
+  void write_data_section_pack(int, double **) override;
+  void write_data_section_keyword(int, FILE *) override;
+  void write_data_section(int, FILE *, int, double **, int) override;
+  void read_data_section(char *, int, char *, tagint) override;
+  bigint read_data_skip_lines(char *) override;
+  static constexpr const char *DATA_SECTION = "IcedemBeams";
+
   // reference state of the bond in slot m of atom i
   double *ref(int i, int m) { return &hist[i][m * NHIST + HREF]; }
   // slot of atom i that holds the bond to partner tag, or -1
@@ -83,6 +93,10 @@ class FixIcedemBeamHistory : public Fix {
   // ghost image of an owned atom.  Returns true on the rank that owns the
   // lower-ID atom (where the break is counted and its event recorded).
   bool break_beam(int n, int a, int b);
+  // break the beam between atoms lo < hi wherever this rank holds it (the
+  // bond-list entries of its owned ends); returns true on the rank that owns
+  // lo (where the break is counted), false also if no active beam was found
+  bool break_pair(tagint lo, tagint hi);
   // first bond-list entry of owned atom i (entries with bondlist[k][0] == i follow)
   int first_entry(int i) const { return firstentry[i]; }
 
@@ -112,7 +126,17 @@ class FixIcedemBeamHistory : public Fix {
   bigint nbroken_step;     // beams broken during step laststep
   bigint laststep;
   int nbroken_pending;     // owned slots turned off, not yet removed (pre_exchange)
+  // records of section IcedemBeams for owned atoms: read_data resets the new
+  // atoms' per-atom data (set_arrays) after its sections, so set_arrays()
+  // puts them back (once each)
+  struct DataRecord {
+    tagint self, partner;
+    double ref[NHIST - 1];
+  };
+  std::vector<DataRecord> datarec;
+  bool datarec_sorted = false;
   void align_slots(int i);
+  void set_slots(int n);
   void remove_special(int i, tagint partner);
   void clear_special_bits(int i, tagint partner);
 };

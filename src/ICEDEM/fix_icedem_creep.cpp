@@ -82,7 +82,7 @@ enum { STREAM_BREAK = 1, STREAM_CREATE = 2 };
 FixIcedemCreep::FixIcedemCreep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nu0(0.0), mexp(1.0), eref(0.0), cnew(0.0), rate(0.0), maxbeams(-1), btype(1),
     seed(0), do_break(false), do_create(false), rmax(0.0), cut_create(0.0), nbroken_total(0),
-    ncreated_total(0), ncalls_create(-1), history(nullptr), list(nullptr)
+    ncreated_total(0), checked_step(-1), pending_step(-1), npending{0, 0}, history(nullptr), list(nullptr)
 {
   if (narg < 4) error->all(FLERR, "Illegal fix icedem/creep command: missing N (check interval)");
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -173,7 +173,7 @@ FixIcedemCreep::~FixIcedemCreep() = default;
 
 int FixIcedemCreep::setmask()
 {
-  return END_OF_STEP | POST_RUN;
+  return POST_INTEGRATE | END_OF_STEP;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -248,6 +248,11 @@ void FixIcedemCreep::init()
       req->set_cutoff(cut_create * (1.0 + 1.0e-10));
     }
   }
+
+  // a check decided in setup() takes the energies of the setup's forces
+  const bigint step = update->ntimestep;
+  if (step > 0 && step % nevery == 0 && checked_step != step && pending_step < 0)
+    history->energy_step = step;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -258,25 +263,49 @@ void FixIcedemCreep::init_list(int /*id*/, NeighList *ptr)
 }
 
 /* ----------------------------------------------------------------------
-   a run that starts right after a check that created beams: if its setup
-   rebuilt the lists, the forced rebuild requested for the next step is not
-   needed (and would make a continued run differ from a restarted one)
+   a fresh fix (new, or after read_restart / read_data) whose run starts at a
+   check step decides that check now: the forces of this step were just
+   computed on the same state as in an uninterrupted run, whose end_of_step
+   of this step made the same decision
 ------------------------------------------------------------------------- */
 
 void FixIcedemCreep::setup(int /*vflag*/)
 {
+  const bigint step = update->ntimestep;
+  if (step > 0 && step % nevery == 0 && checked_step != step && pending_step < 0) decide();
   // the bond style keeps the beam energies of the steps this fix checks
-  history->energy_step = (update->ntimestep / nevery + 1) * nevery;
-  if (next_reneighbor > update->ntimestep && neighbor->ncalls > ncalls_create)
-    next_reneighbor = -1;
+  history->energy_step = (step / nevery + 1) * nevery;
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixIcedemCreep::end_of_step()
 {
-  bigint local[2] = {0, 0}, all[2] = {0, 0};
-  if (do_break) local[0] = creep_break();
+  decide();
+  history->energy_step = update->ntimestep + nevery;
+}
+
+/* ----------------------------------------------------------------------
+   start of the step after a check: the decided edits take effect before
+   this step's forces
+------------------------------------------------------------------------- */
+
+void FixIcedemCreep::post_integrate()
+{
+  if (pending_step >= 0 && update->ntimestep > pending_step) apply();
+}
+
+/* ----------------------------------------------------------------------
+   the check of this step: which beams break, which form (nothing changes yet)
+------------------------------------------------------------------------- */
+
+void FixIcedemCreep::decide()
+{
+  const bigint step = update->ntimestep;
+  pend_break.clear();
+  pend_create.clear();
+  bigint local[2] = {0, 0};
+  if (do_break) creep_break();
 
   if (do_create && cut_create > 0.0) {
     // ghosts must cover the new-beam range, with atoms moved up to skin/2
@@ -292,25 +321,63 @@ void FixIcedemCreep::end_of_step()
                  std::ceil((cut_create + neighbor->skin) * 1.0e4 + 1.0) * 1.0e-4);
     local[1] = create_beams();
   }
+  // each decided edit counted once: a break by the owner of the lower ID
+  for (size_t k = 0; k < pend_break.size(); k += 2) {
+    const int i = atom->map(pend_break[k]);
+    if (i >= 0 && i < atom->nlocal) local[0]++;
+  }
+  MPI_Allreduce(local, npending, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  checked_step = step;
+  pending_step = (npending[0] || npending[1]) ? step : -1;
+}
+
+/* ----------------------------------------------------------------------
+   apply the edits decided at pending_step: breaks first (a pair may break
+   and form a new beam in the same check), then the new beams with their
+   stored references; a forced neighbour build of this step puts the new
+   beams into the bond list and the special bits into the pair lists
+------------------------------------------------------------------------- */
+
+void FixIcedemCreep::apply()
+{
+  bigint local[2] = {0, 0}, all[2] = {0, 0};
+  for (size_t k = 0; k + 1 < pend_break.size(); k += 2)
+    if (history->break_pair(pend_break[k], pend_break[k + 1])) local[0]++;
+
+  int failed = 0;
+  for (const NewBeam &nb : pend_create) {
+    const int i = atom->map(nb.self);
+    if (i < 0 || i >= atom->nlocal) continue;
+    if (ICEDEM::add_beam(atom, history, i, nb.partner, btype) != ICEDEM::ADD_OK) {
+      failed = 1;
+      continue;
+    }
+    memcpy(history->ref(i, atom->num_bond[i] - 1), nb.ref, sizeof(nb.ref));
+    if (nb.self < nb.partner) local[1]++;
+  }
+  if (failed)
+    error->one(FLERR, "fix icedem/creep: could not add a beam decided at step {} (capacity)",
+               pending_step);
   MPI_Allreduce(local, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
-  history->energy_step = update->ntimestep + nevery;
   nbroken_total += all[0];
   ncreated_total += all[1];
   if (all[1] > 0) {
     atom->nbonds += all[1];
-    next_reneighbor = update->ntimestep + 1;
-    ncalls_create = neighbor->ncalls;
+    next_reneighbor = update->ntimestep;
   }
+  pend_break.clear();
+  pend_create.clear();
+  pending_step = -1;
 }
 
 /* ----------------------------------------------------------------------
    breaking: per active beam its energy (the bond style's of this step, or
    one kernel evaluation in tag order, as the bond style does), one hash,
-   one exp (a series for the small rates).  Returns the beams this rank
-   counts (those whose lower-ID atom it owns).
+   one exp (a series for the small rates).  Collects the (lower ID, higher
+   ID) pairs that break into pend_break.
 ------------------------------------------------------------------------- */
 
-bigint FixIcedemCreep::creep_break()
+void FixIcedemCreep::creep_break()
 {
   int dim;
   auto ks = (const double *) force->bond->extract("ks", dim);
@@ -334,19 +401,12 @@ bigint FixIcedemCreep::creep_break()
       (history->benergy_step == step && cache_mode != 1) ? history->benergy : nullptr;
   const double cache_scale = (cache_mode == 2) ? 2.0 : 1.0;
 
-  bigint count = 0;
   ICEDEM::BeamResult r;
   const ICEDEM::Vec2 zero(0.0, 0.0);
   for (int n = 0; n < nbondlist; n++) {
     const int type = bondlist[n][2];
     if (type <= 0) continue;
     int a = bondlist[n][0], b = bondlist[n][1];
-    // an entry whose owned slot is already off (the twin entry of a beam
-    // through a periodic boundary, both atoms owned here) is stale
-    if (!ICEDEM::has_beam(atom, a, tag[b])) {
-      bondlist[n][2] = 0;
-      continue;
-    }
     if (!(mask[a] & groupbit) || !(mask[b] & groupbit)) continue;
     if (tag[a] > tag[b]) std::swap(a, b);
     const double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
@@ -368,12 +428,39 @@ bigint FixIcedemCreep::creep_break()
     const double p = ICEDEM::event_probability(nu * dtn);
     const double u = uniform(seed, tag[a], tag[b], step, STREAM_BREAK);
     if (!(u < p)) continue;
-
-    // counted once over all ranks: break_beam() reports true on the rank
-    // that owns the lower-ID atom (also when that end is a periodic image)
-    if (history->break_beam(n, a, b)) count++;
+    pend_break.push_back(tag[a]);
+    pend_break.push_back(tag[b]);
   }
-  return count;
+
+  // the twin entries of a beam through a periodic boundary (both atoms owned
+  // here) decide alike: keep each pair once, sorted for pending_break()
+  const size_t np = pend_break.size() / 2;
+  std::vector<std::pair<tagint, tagint>> pairs(np);
+  for (size_t k = 0; k < np; k++) pairs[k] = {pend_break[2 * k], pend_break[2 * k + 1]};
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  pend_break.resize(2 * pairs.size());
+  for (size_t k = 0; k < pairs.size(); k++) {
+    pend_break[2 * k] = pairs[k].first;
+    pend_break[2 * k + 1] = pairs[k].second;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+bool FixIcedemCreep::pending_break(tagint a, tagint b) const
+{
+  if (pend_break.empty()) return false;
+  const std::pair<tagint, tagint> key = (a < b) ? std::make_pair(a, b) : std::make_pair(b, a);
+  size_t lo = 0, hi = pend_break.size() / 2;
+  while (lo < hi) {
+    const size_t mid = (lo + hi) / 2;
+    const std::pair<tagint, tagint> p(pend_break[2 * mid], pend_break[2 * mid + 1]);
+    if (p < key) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < pend_break.size() / 2 && pend_break[2 * lo] == key.first &&
+      pend_break[2 * lo + 1] == key.second;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -381,9 +468,9 @@ bigint FixIcedemCreep::creep_break()
 bool FixIcedemCreep::is_bonded(int i, tagint partner) const
 {
   // active beams only: a slot broken earlier (type 0, removed at the next
-  // neighbour build) does not count, so a broken pair may form a new beam at
-  // once; the new beam gets its own slot
-  return ICEDEM::has_beam(atom, i, partner);
+  // neighbour build) or breaking in this check does not count, so a broken
+  // pair may form a new beam at once; the new beam gets its own slot
+  return ICEDEM::has_beam(atom, i, partner) && !pending_break(atom->tag[i], partner);
 }
 
 /* ----------------------------------------------------------------------
@@ -417,6 +504,13 @@ bigint FixIcedemCreep::create_beams()
   if ((int) pos.size() < nlocal) pos.resize(atom->nmax);    // grows only, no per-call allocation
   for (int i = 0; i < nlocal; i++) pos[i] = -1;
   for (int ii = 0; ii < inum; ii++) pos[ilist[ii]] = ii;
+  // beams of each owned atom that break in this check free their place
+  if ((int) npbreak.size() < nlocal) npbreak.resize(atom->nmax);
+  for (int i = 0; i < nlocal; i++) npbreak[i] = 0;
+  for (size_t q = 0; q < pend_break.size(); q++) {
+    const int i = atom->map(pend_break[q]);
+    if (i >= 0 && i < nlocal) npbreak[i]++;
+  }
 
   for (int i = 0; i < nlocal; i++) {
     cfirst[i] = (int) cand.size();
@@ -425,10 +519,10 @@ bigint FixIcedemCreep::create_beams()
     int active = 0;
     for (int m = 0; m < atom->num_bond[i]; m++)
       if (atom->bond_type[i][m] > 0) active++;
-    int k = maxbeams - active;
+    int k = maxbeams - (active - npbreak[i]);
     k = MIN(k, atom->bond_per_atom - atom->num_bond[i]);
     k = MIN(k, history->nslot - atom->num_bond[i]);
-    k = MIN(k, atom->maxspecial - atom->nspecial[i][2]);
+    k = MIN(k, atom->maxspecial - (atom->nspecial[i][2] - npbreak[i]));
     if (k <= 0) continue;
 
     const int *jlist = list->firstneigh[pos[i]];
@@ -476,31 +570,26 @@ bigint FixIcedemCreep::create_beams()
   comm->forward_comm(this);
 
   bigint count = 0;
-  int failed = 0;
   for (int i = 0; i < nlocal; i++) {
     if (thresh[i] < 0.0) continue;
     for (int q = cfirst[i]; q < cfirst[i + 1]; q++) {
       const Cand &c = cand[q];
       if (c.u > thresh[i] || c.u > thresh[c.j]) continue;
-      const int res = ICEDEM::add_beam(atom, history, i, c.partner, btype);
-      if (res != ICEDEM::ADD_OK) {
-        failed = 1;
-        continue;
-      }
-      if (tag[i] < c.partner) count++;
       // stress-free in the configuration of this step (tag order, as the
-      // bond style would do), stored now so that a restart written at this
-      // step continues exactly like an uninterrupted run
+      // bond style would do); the beam is added at the start of the next step
+      NewBeam nb;
+      nb.self = tag[i];
+      nb.partner = c.partner;
       int a = i, b = c.j;
       if (tag[a] > tag[b]) std::swap(a, b);
       const ICEDEM::Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
       const ICEDEM::Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
       const ICEDEM::Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
-      ICEDEM::beam_reference(d, za, zb, history->ref(i, atom->num_bond[i] - 1));
+      ICEDEM::beam_reference(d, za, zb, nb.ref);
+      pend_create.push_back(nb);
+      if (tag[i] < c.partner) count++;
     }
   }
-  if (failed)
-    error->one(FLERR, "fix icedem/creep: could not add a beam at step {} (capacity)", step);
   return count;
 }
 
@@ -519,17 +608,20 @@ void FixIcedemCreep::unpack_forward_comm(int n, int first, double *buf)
 }
 
 /* ----------------------------------------------------------------------
-   1 = beams broken by creep (total), 2 = beams created (total),
-   3 = active beams now
+   1 = beams broken by creep (total), 2 = beams created (total), 3 = beams
+   present; all three count the check of the current step, whose edits act
+   from the next step on
 ------------------------------------------------------------------------- */
 
 double FixIcedemCreep::compute_vector(int k)
 {
-  if (k == 0) return (double) nbroken_total;
-  if (k == 1) return (double) ncreated_total;
+  const bool pend = pending_step == update->ntimestep;
+  const bigint pb = pend ? npending[0] : 0, pc = pend ? npending[1] : 0;
+  if (k == 0) return (double) (nbroken_total + pb);
+  if (k == 1) return (double) (ncreated_total + pc);
   // beams present now: the history fix counts them (each once, over all ranks)
   if (!history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
-  return history->compute_vector(2);
+  return history->compute_vector(2) - (double) pb + (double) pc;
 }
 
 /* ---------------------------------------------------------------------- */

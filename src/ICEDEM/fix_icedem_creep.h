@@ -13,6 +13,7 @@ FixStyle(icedem/creep,FixIcedemCreep);
 #define LMP_FIX_ICEDEM_CREEP_H
 
 #include "fix.h"
+#include "icedem_kernel.h"
 
 #include <cstdint>
 #include <vector>
@@ -31,6 +32,15 @@ class FixIcedemBeamHistory;
 // Random numbers come from a hash of (lower ID, higher ID, step, seed), so
 // results do not depend on the number of MPI ranks and restarts continue the
 // same sequence.
+//
+// When edits take effect: the check of step s (a multiple of N) is decided at
+// the end of step s, on the positions and beam energies of step s, and its
+// breaks and new beams are applied at the start of step s + 1 (post_integrate,
+// before that step's forces).  So the forces of step s always include the
+// beams as they were during step s, whether the run goes on, a new run
+// starts at s, or a run continues from a restart or data file written at s:
+// a fresh fix whose first run starts at a check step s > 0 decides the
+// check of step s in its setup (same positions, energies and hash).
 
 class FixIcedemCreep : public Fix {
  public:
@@ -40,6 +50,7 @@ class FixIcedemCreep : public Fix {
   void init() override;
   void init_list(int, class NeighList *) override;
   void setup(int) override;
+  void post_integrate() override;
   void end_of_step() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
@@ -62,7 +73,9 @@ class FixIcedemCreep : public Fix {
   double rmax;                // largest disc radius in the group (at init)
   double cut_create;          // CNEW * 2 rmax: cutoff of the candidate list
   bigint nbroken_total, ncreated_total;    // identical on all ranks
-  bigint ncalls_create;    // neighbor->ncalls when beams were last created
+  bigint checked_step;     // step of the last check decided by this fix (-1: none)
+  bigint pending_step;     // step whose decided edits are not applied yet (-1: none)
+  bigint npending[2];      // breaks, creations decided at pending_step (all ranks)
 
   FixIcedemBeamHistory *history;
   class NeighList *list;
@@ -75,11 +88,24 @@ class FixIcedemCreep : public Fix {
   std::vector<Cand> cand;        // passing candidates of all owned atoms
   std::vector<int> cfirst;       // per owned atom: its first entry in cand (+ end)
   std::vector<int> pos;          // per owned atom: its index in the creation list (or -1)
+  // decided edits, applied at the start of the next step: beams to break as
+  // (lower ID, higher ID) pairs held by this rank (sorted, unique), and new
+  // beams of owned atoms with their stress-free reference of the check step
+  std::vector<tagint> pend_break;
+  struct NewBeam {
+    tagint self, partner;
+    double ref[ICEDEM::REF_SIZE];
+  };
+  std::vector<NewBeam> pend_create;
+  std::vector<int> npbreak;      // per owned atom: its beams in pend_break (creation capacity)
   int cache_mode = 0;            // testing only, ICEDEM_TEST_ENERGY_CACHE: 1 off, 2 doubled
 
-  bigint creep_break();
+  void decide();
+  void apply();
+  void creep_break();
   bigint create_beams();
   bool is_bonded(int i, tagint partner) const;
+  bool pending_break(tagint a, tagint b) const;
 };
 
 }    // namespace LAMMPS_NS

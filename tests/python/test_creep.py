@@ -134,6 +134,20 @@ def test_rate_scales_with_energy_power_m(tmp_path):
 # ---------------------------------------------------------------------------
 # creation
 
+def _atom_steps(path):
+    """dump custom id x y (sorted) -> {step: {id: array([x, y])}}."""
+    out, lines, k = {}, path.read_text().splitlines(), 0
+    while k < len(lines):
+        if lines[k].startswith("ITEM: TIMESTEP"):
+            step, n = int(lines[k + 1]), int(lines[k + 3])
+            out[step] = {int(v[0]): np.array([float(v[1]), float(v[2])])
+                         for v in (s.split() for s in lines[k + 9:k + 9 + n])}
+            k += 9 + n
+        else:
+            k += 1
+    return out
+
+
 def _dump_steps(path):
     """dump local -> {step: array of rows}."""
     out, lines, k = {}, path.read_text().splitlines(), 0
@@ -151,10 +165,10 @@ def _dump_steps(path):
 
 
 def test_created_beams_are_stress_free_and_capped(tmp_path):
-    """Moving discs with no beams: every beam the fix creates has zero strain and end
-    rotations in the configuration of its creation step (and non-zero ones later,
-    because the discs move); no disc exceeds maxbeams; several beams per disc form
-    in one check."""
+    """Moving discs with no beams: every beam the fix creates is stress-free in the
+    configuration of its check step s (its l0 is the distance at s) and acts from
+    step s + 1 on (small strain and end rotations then, growing later, because the
+    discs move); no disc exceeds maxbeams; several beams per disc form in one check."""
     x, r, _, box = tri_lattice(16, 16, periodic=True, seed=7)
     rng = np.random.default_rng(8)
     vel = np.column_stack([rng.uniform(-0.05, 0.05, (len(x), 2)), rng.uniform(-0.3, 0.3, len(x))])
@@ -173,6 +187,8 @@ compute pl all property/local batom1 batom2
 compute bl all bond/local engpot b1 b2 b3 b4
 dump d all local 1 dump.bonds c_pl[1] c_pl[2] c_bl[1] c_bl[2] c_bl[3] c_bl[4] c_bl[5]
 dump_modify d format float %.17g
+dump a all custom 1 dump.atoms id x y
+dump_modify a format float %.17g sort id
 thermo_style custom step f_creep[1] f_creep[2] f_creep[3] ebond
 thermo 10
 timestep 0.005
@@ -195,20 +211,27 @@ run 35
             elif step == first_seen[key][0] + 3:
                 later[key] = row
     assert len(first_seen) == created[-1]
+    atoms = _atom_steps(tmp_path / "dump.atoms")
+    lx, ly = box[1] - box[0], box[3] - box[2]
+    first = []
     for key, (step, row) in first_seen.items():
-        assert step % 10 == 0                          # created at a check
-        assert row[3] > 0.0                            # l0 set at creation
-        # stress-free: strain and end rotations zero to rounding, energy zero
-        assert np.all(np.abs(row[4:7]) < 1e-12), (key, row)
-        assert row[2] < 1e-20
+        assert step % 10 == 1                          # decided at a check, acts from the next step
+        xs = atoms[step - 1]
+        dd = xs[key[1]] - xs[key[0]]
+        dd -= np.round(dd / (lx, ly)) * (lx, ly)
+        # stress-free at the check step: l0 is the distance then
+        assert row[3] == pytest.approx(np.hypot(*dd), rel=1e-12, abs=0.0), (key, row)
+        first.append(np.abs(row[4:7]).max())
     moved = [np.abs(row[4:7]).max() for row in later.values()]
-    assert np.median(moved) > 1e-5                     # 3 steps later the discs have moved
+    # one step after the check the discs have moved a little, 3 steps later more
+    assert 1e-7 < np.median(first) < 2e-3
+    assert np.median(moved) > 2.0 * np.median(first)
     # coordination never above maxbeams; several beams per disc in one check
     for step in sorted(d):
         assert len(d[step]) == len(set(map(tuple, np.sort(d[step][:, :2], axis=1))))
         ids = d[step][:, :2].astype(int).ravel()
         assert len(ids) == 0 or np.bincount(ids).max() <= maxb
-    ids10 = d[10][:, :2].astype(int).ravel()
+    ids10 = d[11][:, :2].astype(int).ravel()
     assert np.bincount(ids10).max() >= 2
     assert np.sum(np.bincount(ids10) == maxb) > 0
 
