@@ -536,7 +536,7 @@ void BondIcedemBeam::over_threshold(int n, int a, int b, int type, const BeamRes
 void BondIcedemBeam::break_one(int n, int a, int b, int type, const BeamResult &r,
                                const Vec2 &d)
 {
-  if (!history->break_beam(n, a, b) || !history->events_wanted) return;
+  if (!history->break_beam(n, a, b, true) || !history->events_wanted) return;
   const int ia = (a < atom->nlocal) ? a : atom->map(atom->tag[a]);
   double **x = atom->x;
   IcedemBreakEvent ev;

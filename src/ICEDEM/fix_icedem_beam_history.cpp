@@ -76,7 +76,7 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
 
 int FixIcedemBeamHistory::setmask()
 {
-  return PRE_EXCHANGE | PRE_NEIGHBOR | POST_NEIGHBOR | MIN_POST_NEIGHBOR | END_OF_STEP;
+  return PRE_EXCHANGE | PRE_NEIGHBOR | POST_NEIGHBOR | MIN_POST_NEIGHBOR | PRE_FORCE | END_OF_STEP;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -197,10 +197,6 @@ void FixIcedemBeamHistory::align_slots(int i)
 
 /* ---------------------------------------------------------------------- */
 
-void FixIcedemBeamHistory::setup_post_neighbor()
-{
-  post_neighbor();
-}
 
 /* ----------------------------------------------------------------------
    map neighbor->bondlist entries to slots.  The loop repeats the order in
@@ -357,7 +353,7 @@ double FixIcedemBeamHistory::memory_usage()
    slot indices of the current bond list stay valid until then.
 ------------------------------------------------------------------------- */
 
-bool FixIcedemBeamHistory::break_beam(int n, int a, int b)
+bool FixIcedemBeamHistory::break_beam(int n, int a, int b, bool in_forces)
 {
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
@@ -367,6 +363,14 @@ bool FixIcedemBeamHistory::break_beam(int n, int a, int b)
   if (update->ntimestep != laststep) {
     laststep = update->ntimestep;
     nbroken_step = 0;
+  }
+  if (fresh_step != update->ntimestep) {
+    fresh_step = update->ntimestep;
+    fresh.clear();
+  }
+  if (in_forces) {
+    fresh.push_back(MIN(tag[a], tag[b]));
+    fresh.push_back(MAX(tag[a], tag[b]));
   }
   // an end that is a ghost here may be the periodic image of an owned atom
   // (both atoms owned, beam through a periodic boundary): use the owned copy
@@ -396,7 +400,7 @@ bool FixIcedemBeamHistory::break_beam(int n, int a, int b)
     for (int k = firstentry[i]; k < nbondlist && bondlist[k][0] == i; k++)
       if (tag[bondlist[k][1]] == partner) bondlist[k][2] = 0;
     remove_special(i, partner);
-    clear_special_bits(i, partner);
+    set_special_bits(i, partner, false);
   }
   return low_owned;
 }
@@ -417,7 +421,7 @@ bool FixIcedemBeamHistory::break_pair(tagint lo, tagint hi)
       if (bondlist[n][2] <= 0 || tag[bondlist[n][1]] != ids[1 - e]) continue;
       int a = bondlist[n][0], b = bondlist[n][1];
       if (tag[a] > tag[b]) std::swap(a, b);
-      return break_beam(n, a, b);
+      return break_beam(n, a, b, false);
     }
   }
   return false;
@@ -441,11 +445,12 @@ void FixIcedemBeamHistory::remove_special(int i, tagint partner)
 
 /* ----------------------------------------------------------------------
    the pair was stored in the neighbour lists with special bits (weight 0):
-   clear them so the contact pair style sees it from the next step on.
-   Only lists that hold every owned atom (not skip lists) are edited.
+   clear them (on = false) so the contact pair style sees it from the next
+   step on, or set the 1-2 bit again (on = true).  Only lists that hold every
+   owned atom (not skip lists) are edited.
 ------------------------------------------------------------------------- */
 
-void FixIcedemBeamHistory::clear_special_bits(int i, tagint partner)
+void FixIcedemBeamHistory::set_special_bits(int i, tagint partner, bool on)
 {
   const tagint *tag = atom->tag;
   for (int k = 0; k < neighbor->nlist; k++) {
@@ -455,9 +460,50 @@ void FixIcedemBeamHistory::clear_special_bits(int i, tagint partner)
     const int jnum = list->numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj];
-      if ((j >> SBBITS & 3) && tag[j & NEIGHMASK] == partner) jlist[jj] = j & NEIGHMASK;
+      if (tag[j & NEIGHMASK] != partner) continue;
+      if (on) jlist[jj] = (j & NEIGHMASK) | (1 << SBBITS);
+      else if (j >> SBBITS & 3) jlist[jj] = j & NEIGHMASK;
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   fresh breaks: a run starting at the step they happened in skips their
+   contacts in that step's forces, as the uninterrupted run did (its pair
+   forces came before the bond forces that broke them); from the next step
+   on they are contacts
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::setup_post_neighbor()
+{
+  post_neighbor();
+  fresh_marked = false;
+  if (fresh_step != update->ntimestep) return;
+  const int nlocal = atom->nlocal;
+  for (size_t k = 0; k + 1 < fresh.size(); k += 2)
+    for (int e = 0; e < 2; e++) {
+      const int i = atom->map(fresh[k + e]);
+      if (i >= 0 && i < nlocal) set_special_bits(i, fresh[k + 1 - e], true);
+    }
+  fresh_marked = true;
+}
+
+void FixIcedemBeamHistory::pre_force(int /*vflag*/)
+{
+  if (!fresh_marked) return;
+  const int nlocal = atom->nlocal;
+  for (size_t k = 0; k + 1 < fresh.size(); k += 2)
+    for (int e = 0; e < 2; e++) {
+      const int i = atom->map(fresh[k + e]);
+      if (i < 0 || i >= nlocal) continue;
+      // a pair bonded again since (fix icedem/creep) keeps its special bits
+      const tagint partner = fresh[k + 1 - e];
+      bool bonded = false;
+      for (int q = 0; q < atom->nspecial[i][0]; q++)
+        if (atom->special[i][q] == partner) bonded = true;
+      if (!bonded) set_special_bits(i, partner, false);
+    }
+  fresh_marked = false;
 }
 
 /* ----------------------------------------------------------------------
@@ -509,20 +555,24 @@ void FixIcedemBeamHistory::pre_exchange()
     int *num_bond = atom->num_bond;
     int **bond_type = atom->bond_type;
     tagint **bond_atom = atom->bond_atom;
+    // stable: the remaining beams keep their order, so the order of an atom's
+    // beams (and of the bond list) does not depend on when the removal runs
+    // (a run boundary, a restart, a neighbour build) relative to new beams
     for (int i = 0; i < atom->nlocal; i++) {
-      for (int m = 0; m < num_bond[i];) {
-        if (bond_type[i][m] != 0) {
-          m++;
-          continue;
+      const int nb = num_bond[i];
+      int w = 0;
+      for (int m = 0; m < nb; m++) {
+        if (bond_type[i][m] == 0) continue;
+        if (w != m) {
+          bond_type[i][w] = bond_type[i][m];
+          bond_atom[i][w] = bond_atom[i][m];
+          memcpy(&hist[i][w * NHIST], &hist[i][m * NHIST], NHIST * sizeof(double));
         }
-        const int last = num_bond[i] - 1;
-        bond_type[i][m] = bond_type[i][last];
-        bond_atom[i][m] = bond_atom[i][last];
-        memcpy(&hist[i][m * NHIST], &hist[i][last * NHIST], NHIST * sizeof(double));
-        memset(&hist[i][last * NHIST], 0, NHIST * sizeof(double));
-        num_bond[i]--;
-        removed++;
+        w++;
       }
+      for (int m = w; m < nb; m++) memset(&hist[i][m * NHIST], 0, NHIST * sizeof(double));
+      removed += nb - w;
+      num_bond[i] = w;
     }
     nbroken_pending = 0;
   }
@@ -556,11 +606,36 @@ void FixIcedemBeamHistory::write_restart(FILE *fp)
 {
   bigint all = 0;
   MPI_Allreduce(&nbroken_total, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  // the fresh breaks of this step (see setup_post_neighbor), from all ranks
+  std::vector<double> mine;
+  if (fresh_step == update->ntimestep)
+    for (tagint t : fresh) mine.push_back((double) t);
+  const int nprocs = comm->nprocs;
+  int nmine = (int) mine.size();
+  std::vector<int> counts(nprocs), displs(nprocs);
+  MPI_Gather(&nmine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  int total = 0;
+  if (comm->me == 0)
+    for (int p = 0; p < nprocs; p++) {
+      displs[p] = total;
+      total += counts[p];
+    }
+  std::vector<double> pairs(total > 0 ? total : 1);
+  MPI_Gatherv(mine.data(), nmine, MPI_DOUBLE, pairs.data(), counts.data(), displs.data(),
+              MPI_DOUBLE, 0, world);
   if (comm->me == 0) {
-    double list[1] = {(double) all};
-    int size = sizeof(list);
+    std::vector<std::pair<double, double>> uniq;
+    for (int k = 0; k + 1 < total; k += 2) uniq.emplace_back(pairs[k], pairs[k + 1]);
+    std::sort(uniq.begin(), uniq.end());
+    uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
+    std::vector<double> list = {(double) all, (double) uniq.size()};
+    for (const auto &p : uniq) {
+      list.push_back(p.first);
+      list.push_back(p.second);
+    }
+    int size = (int) (list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 1, fp);
+    fwrite(list.data(), sizeof(double), list.size(), fp);
   }
 }
 
@@ -569,6 +644,10 @@ void FixIcedemBeamHistory::restart(char *buf)
   // the total is kept on rank 0 only, so the global sum stays right
   const double *list = (const double *) buf;
   nbroken_total = (comm->me == 0) ? (bigint) list[0] : 0;
+  const bigint npairs = (bigint) list[1];
+  fresh.clear();
+  for (bigint k = 0; k < 2 * npairs; k++) fresh.push_back((tagint) list[2 + k]);
+  fresh_step = npairs ? update->ntimestep : -1;
 }
 
 /* ----------------------------------------------------------------------

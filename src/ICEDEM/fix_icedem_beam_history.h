@@ -59,6 +59,7 @@ class FixIcedemBeamHistory : public Fix {
   void post_neighbor() override;
   void min_post_neighbor() override { post_neighbor(); }
   void setup_pre_neighbor() override;
+  void pre_force(int) override;
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -92,7 +93,9 @@ class FixIcedemBeamHistory : public Fix {
   // make the pair a contact from the next step on.  Either end may be a
   // ghost image of an owned atom.  Returns true on the rank that owns the
   // lower-ID atom (where the break is counted and its event recorded).
-  bool break_beam(int n, int a, int b);
+  // in_forces: the break happens in a force evaluation, after the pair
+  // forces of the step (see fresh below).
+  bool break_beam(int n, int a, int b, bool in_forces);
   // break the beam between atoms lo < hi wherever this rank holds it (the
   // bond-list entries of its owned ends); returns true on the rank that owns
   // lo (where the break is counted), false also if no active beam was found
@@ -135,10 +138,17 @@ class FixIcedemBeamHistory : public Fix {
   };
   std::vector<DataRecord> datarec;
   bool datarec_sorted = false;
+  // pairs (lower ID, higher ID) whose beam broke in the force evaluation of
+  // step fresh_step: they are contacts from the next step on.  A run that
+  // starts at fresh_step (in the same process, or from a restart file written
+  // then) evaluates that step again: the pair style must skip them once more.
+  std::vector<tagint> fresh;
+  bigint fresh_step = -1;
+  bool fresh_marked = false;
+  void set_special_bits(int i, tagint partner, bool on);
   void align_slots(int i);
   void set_slots(int n);
   void remove_special(int i, tagint partner);
-  void clear_special_bits(int i, tagint partner);
 };
 
 }    // namespace LAMMPS_NS

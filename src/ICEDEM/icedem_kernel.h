@@ -342,6 +342,8 @@ inline bool contact_force(const ContactCoeff &c, double R, const Vec2 &d, const 
 // discrete balance  slip_work = ft vt dt - (1/2 kt xi_new^2 - 1/2 kt xi_old^2)
 // (work of ft on the relative motion minus the spring energy change), so
 // that spring energy + dissipated work account exactly for that work.
+// With dt = 0 (a repeated evaluation) a force within 1e-12 relative of the
+// cap counts as capped (see below).
 
 struct FrictionCoeff {
   double mu;    // Coulomb coefficient
@@ -356,7 +358,12 @@ inline double friction_force(const FrictionCoeff &c, double fn, double vt, doubl
   xi += vt * dt;
   double ft = c.kt * xi + c.gt * vt;
   const double fmax = c.mu * (fn > 0.0 ? fn : 0.0);
-  if (std::fabs(ft) > fmax) {
+  // dt = 0: the repeat of the last evaluation (setup of a run, after a run
+  // or a restart at that step).  A slider capped then holds
+  // xi = (fs - gt vt) / kt, and kt xi + gt vt comes back within rounding of
+  // fs: take it as capped, so the repeat gives the force of that step.
+  const double lim = (dt == 0.0) ? fmax * (1.0 - 1.0e-12) : fmax;
+  if (std::fabs(ft) > lim) {
     const double fs = std::copysign(fmax, ft);
     xi = (fs - c.gt * vt) / c.kt;
     ft = fs;
