@@ -243,6 +243,15 @@ void FixIcedemCreep::init()
       if (mask[i] & groupbit) r = MAX(r, atom->radius[i]);
     MPI_Allreduce(&r, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
     cut_create = cnew * 2.0 * rmax;
+    // ghosts must cover the new-beam range (with atoms moved up to skin/2):
+    // said here, before LAMMPS' generic check of the list's cutoff
+    if (cut_create > 0.0 && cut_create + neighbor->skin > comm->get_comm_cutoff())
+      error->all(FLERR,
+                 "fix icedem/creep: new-beam range C_new*2*r_max = {:.6g} plus neighbor skin "
+                 "{:.6g} exceeds the ghost (communication) cutoff {:.6g}; use comm_modify cutoff "
+                 "{:.4f} or larger",
+                 cut_create, neighbor->skin, comm->get_comm_cutoff(),
+                 std::ceil((cut_create + neighbor->skin) * 1.0e4 + 1.0) * 1.0e-4);
     if (cut_create > 0.0) {
       auto req = neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
       req->set_cutoff(cut_create * (1.0 + 1.0e-10));
@@ -609,19 +618,17 @@ void FixIcedemCreep::unpack_forward_comm(int n, int first, double *buf)
 
 /* ----------------------------------------------------------------------
    1 = beams broken by creep (total), 2 = beams created (total), 3 = beams
-   present; all three count the check of the current step, whose edits act
-   from the next step on
+   present: edits that have taken effect (those decided at a check step
+   count from the next step on, as in compute icedem/beams)
 ------------------------------------------------------------------------- */
 
 double FixIcedemCreep::compute_vector(int k)
 {
-  const bool pend = pending_step == update->ntimestep;
-  const bigint pb = pend ? npending[0] : 0, pc = pend ? npending[1] : 0;
-  if (k == 0) return (double) (nbroken_total + pb);
-  if (k == 1) return (double) (ncreated_total + pc);
+  if (k == 0) return (double) nbroken_total;
+  if (k == 1) return (double) ncreated_total;
   // beams present now: the history fix counts them (each once, over all ranks)
   if (!history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
-  return history->compute_vector(2) - (double) pb + (double) pc;
+  return history->compute_vector(2);
 }
 
 /* ---------------------------------------------------------------------- */

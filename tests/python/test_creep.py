@@ -65,7 +65,11 @@ run {steps}
     e = 0.5 * KS * strain**2
     np.testing.assert_allclose(rows[0, cols.index("c_emax")], e, rtol=1e-9)
     np.testing.assert_allclose(rows[0, cols.index("c_emin")], e, rtol=1e-9)
-    return step * dt, now, n0
+    # the breaks of the check at step s take effect at step s + 1: thermo at step s
+    # shows the checks before s, so survivors after k checks are the row of step
+    # (k + 1) N
+    assert now[0] == now[1] == n0
+    return (step[1:] - nevery) * dt, now[1:], n0
 
 
 def _mle_rate(now, dtn):
@@ -96,7 +100,7 @@ def test_survival_follows_exp_minus_nu_t(tmp_path, dt, nevery):
     T = 8.0                                          # exp(-nu T) = 0.135
     steps = int(round(T / dt))
     t, now, n0 = _survival(tmp_path, dt, nevery, strain, nu0, steps)
-    assert len(now) == steps // nevery + 1
+    assert len(now) == steps // nevery
     dtn = nevery * dt
     q = -np.expm1(-nu * dtn)
     chi2, dof = _chi2(now, q)
@@ -344,10 +348,13 @@ run 10
     assert rc != 0 and err is not None and msg in err, err
 
 
-def test_error_ghost_cutoff_too_short(tmp_path):
+@pytest.mark.parametrize("cutoff", [1.1, 1.3], ids=["below-range", "below-range-plus-skin"])
+def test_error_ghost_cutoff_too_short(tmp_path, cutoff):
+    """The fix names the comm_modify cutoff it needs, also when the cutoff is below
+    the new-beam range itself (before LAMMPS' generic neighbour-list error)."""
     x, r, bonds, box = tri_lattice(8, 8, periodic=True, seed=2)
     write_data(tmp_path / "data.lat", x, r, bonds=bonds, box=box)
-    deck = deck_header(cutoff=1.3) + f"""read_data data.lat
+    deck = deck_header(cutoff=cutoff) + f"""read_data data.lat
 set group all density/disc 1.0
 pair_style zero 1.0
 pair_coeff * *
@@ -360,6 +367,7 @@ run 10
     rc, out = run_lmp(deck, tmp_path, check=False)
     err = lammps_error(out)
     assert rc != 0 and err is not None and "use comm_modify cutoff" in err, err
+    assert "fix icedem/creep" in err
     need = float(re.search(r"use comm_modify cutoff (\S+)", err).group(1))
     assert need > 1.2 * 2 * r.max() + 0.3 - 1e-9
 
