@@ -85,6 +85,7 @@ void FixIcedemBeamHistory::init()
 {
   datarec.clear();    // a later set_arrays() is for a new atom, not one of read_data's
   datarec.shrink_to_fit();
+  datarec_used = 0;
   if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
   if (nslot <= 0) error->all(FLERR, "bond_style icedem/beam needs bonds per atom > 0");
 }
@@ -282,17 +283,45 @@ void FixIcedemBeamHistory::set_arrays(int i)
 {
   if (nslot > 0) memset(hist[i], 0, nslot * NHIST * sizeof(double));
   if (datarec.empty() || i >= atom->nlocal) return;
+  // after read_data (both passes): atom i's bonds are known, so its lines of
+  // section IcedemBeams go into the matching slots, and every bond must have
+  // one (and every line a bond)
   if (!datarec_sorted) {
     std::stable_sort(datarec.begin(), datarec.end(),
                      [](const DataRecord &p, const DataRecord &q) { return p.self < q.self; });
     datarec_sorted = true;
   }
   const tagint self = atom->tag[i];
-  auto it = std::lower_bound(datarec.begin(), datarec.end(), self,
-                             [](const DataRecord &p, tagint t) { return p.self < t; });
-  for (int m = 0; it != datarec.end() && it->self == self && m < nslot; ++it, ++m) {
-    hist[i][m * NHIST + HTAG] = (double) it->partner;
+  auto first = std::lower_bound(datarec.begin(), datarec.end(), self,
+                                [](const DataRecord &p, tagint t) { return p.self < t; });
+  auto last = first;
+  while (last != datarec.end() && last->self == self) ++last;
+  const int nrec = (int) (last - first);
+  for (auto it = first; it != last; ++it) {
+    bool bonded = false;
+    for (int m = 0; m < atom->num_bond[i]; m++)
+      if (atom->bond_atom[i][m] == it->partner && atom->bond_type[i][m] != 0) bonded = true;
+    if (!bonded)
+      error->one(FLERR, "read_data: section {} has a beam between atoms {} and {}, which the "
+                 "Bonds section does not have", DATA_SECTION, MIN(self, it->partner),
+                 MAX(self, it->partner));
+  }
+  for (int m = 0; m < atom->num_bond[i] && m < nslot; m++) {
+    if (atom->bond_type[i][m] == 0) continue;
+    const tagint partner = atom->bond_atom[i][m];
+    auto it = first;
+    while (it != last && it->partner != partner) ++it;
+    if (it == last)
+      error->one(FLERR, "read_data: the beam between atoms {} and {} has no line in section {}",
+                 MIN(self, partner), MAX(self, partner), DATA_SECTION);
+    hist[i][m * NHIST + HTAG] = (double) partner;
     memcpy(ref(i, m), it->ref, sizeof(it->ref));
+  }
+  // all lines placed: later new atoms (another read_data, create_atoms) start empty
+  datarec_used += nrec;
+  if (datarec_used >= datarec.size()) {
+    datarec.clear();
+    datarec_used = 0;
   }
 }
 

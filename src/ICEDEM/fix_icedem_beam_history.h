@@ -138,6 +138,7 @@ class FixIcedemBeamHistory : public Fix {
   };
   std::vector<DataRecord> datarec;
   bool datarec_sorted = false;
+  size_t datarec_used = 0;
   // pairs (lower ID, higher ID) whose beam broke in the force evaluation of
   // step fresh_step: they are contacts from the next step on.  A run that
   // starts at fresh_step (in the same process, or from a restart file written

@@ -20,7 +20,6 @@
 #include "fix_icedem_creep.h"
 #include "fix_icedem_nve.h"
 #include "fix_icedem_wall.h"
-#include "icedem_beam_state.h"
 #include "icedem_create_beams.h"
 #include "pair_icedem_contact.h"
 
@@ -127,8 +126,4 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                                 "ICEDEM " ICEDEM_VERSION " internal contact friction history");
   r.v1<IcedemCreateBeams>("command", "icedem/create_beams",
                           "ICEDEM " ICEDEM_VERSION " Delaunay beams with the C rule (Eq. 7)");
-  r.v1<IcedemWriteBeams>("command", "icedem/write_beams",
-                         "ICEDEM " ICEDEM_VERSION " write the beam reference state to a file");
-  r.v1<IcedemReadBeams>("command", "icedem/read_beams",
-                        "ICEDEM " ICEDEM_VERSION " read the beam reference state from a file");
 }

@@ -1,4 +1,4 @@
-"""icedem/create_beams, icedem/write_beams, icedem/read_beams.
+"""icedem/create_beams, and the beam state in data files (section IcedemBeams).
 
 The beam set of create_beams must equal scipy's Delaunay triangulation (Qhull)
 plus the C filter d <= C (r1 + r2) exactly, for a random packing whose
@@ -214,7 +214,6 @@ thermo_style custom step ebond
 thermo_modify format float %.17g
 run 0
 write_data lattice.data
-icedem/write_beams lattice.beams
 """
     reread = """dimension 2
 units si
@@ -225,9 +224,8 @@ comm_modify vel yes cutoff {cut}
 special_bonds lj 0 1 1 coul 1 1 1
 bond_style icedem/beam
 pair_style zero 1.0
-read_data ../make/lattice.data
+read_data {data}
 pair_coeff * *
-{readbeams}
 dump f all custom 1 forces.txt id fx fy tqz
 dump_modify f format float %.17g
 thermo_style custom step ebond
@@ -237,54 +235,72 @@ run 0
     return make, reread
 
 
+SECTION = "fix ICEDEM_BEAM_HISTORY NULL IcedemBeams"
+
+
+def _section(text):
+    """(lines before the IcedemBeams section, its lines, lines after)."""
+    lines = text.splitlines()
+    k = next(i for i, s in enumerate(lines) if s.startswith("IcedemBeams"))
+    return lines[:k + 2], lines[k + 2:]
+
+
 @pytest.mark.parametrize("nw,nr", [(1, 1), (1, 2), (2, 1)])
-def test_write_read_beams_round_trip(pack, tmp_path, nw, nr):
+def test_data_file_round_trip(pack, tmp_path, nw, nr):
+    """A deformed, rotated lattice written with write_data comes back with its beams'
+    rest state (section IcedemBeams): the same forces to 1e-12, on any rank counts."""
     d, _, _ = pack
     make, reread = _state_decks(d / "free.data")
     _, out = run_lmp(make, tmp_path / "make", nprocs=nw)
     f1 = _forces(tmp_path / "make" / "forces.txt")
     scale = np.abs(f1[:, 1:]).max()
     assert scale > 1e3    # deformed: forces of order ks * strain
-    text = (tmp_path / "make" / "lattice.beams").read_text()
-    nb = int(re.search(r"^(\d+) beams$", text, re.M).group(1))
-    assert nb == len(scipy_beams(*pack[1:], 1.3))
-    _, out2 = run_lmp(reread.format(cut=CUT, readbeams="icedem/read_beams ../make/lattice.beams"),
+    head, sec = _section((tmp_path / "make" / "lattice.data").read_text())
+    assert len(sec) == len(scipy_beams(*pack[1:], 1.3))
+    _, out2 = run_lmp(reread.format(cut=CUT, data=f"../make/lattice.data {SECTION}"),
                       tmp_path / "read", nprocs=nr)
     f2 = _forces(tmp_path / "read" / "forces.txt")
     assert np.array_equal(f1[:, 0], f2[:, 0])
     assert np.abs(f2[:, 1:] - f1[:, 1:]).max() <= 1e-12 * scale
-    # without the beam file the re-read lattice is stress-free (the test can fail)
-    _, out3 = run_lmp(reread.format(cut=CUT, readbeams=""), tmp_path / "plain", nprocs=1)
+    # without the section the re-read lattice is stress-free (the test can fail)
+    (tmp_path / "make" / "plain.data").write_text("\n".join(head[:-2]) + "\n")
+    _, out3 = run_lmp(reread.format(cut=CUT, data="../make/plain.data"), tmp_path / "plain")
     f3 = _forces(tmp_path / "plain" / "forces.txt")
     assert np.abs(f3[:, 1:]).max() < 1e-6 * scale
 
 
-def test_read_beams_mismatch(pack, tmp_path):
+def test_data_file_section_mismatch(pack, tmp_path):
+    """A section that lacks a beam of the Bonds section, or has one more, is an error
+    naming the pair."""
     d, _, _ = pack
     make, reread = _state_decks(d / "free.data")
     run_lmp(make, tmp_path / "make")
-    text = (tmp_path / "make" / "lattice.beams").read_text()
-    lines = text.splitlines()
-    k = lines.index(next(s for s in lines if s.startswith("Beams"))) + 2
-    nb = int(re.search(r"^(\d+) beams$", text, re.M).group(1))
-    # one beam missing from the file
-    fewer = lines[:k] + lines[k + 1:]
-    fewer = "\n".join(fewer).replace(f"{nb} beams", f"{nb - 1} beams")
-    (tmp_path / "make" / "fewer.beams").write_text(fewer + "\n")
-    rc, out = run_lmp(reread.format(cut=CUT, readbeams="icedem/read_beams ../make/fewer.beams"),
+    head, sec = _section((tmp_path / "make" / "lattice.data").read_text())
+    # one beam missing from the section (another line twice keeps the count right)
+    a, b = (int(v) for v in sec[0].split()[:2])
+    (tmp_path / "make" / "fewer.data").write_text("\n".join(head + sec[1:] + sec[1:2]) + "\n")
+    rc, out = run_lmp(reread.format(cut=CUT, data=f"../make/fewer.data {SECTION}"),
                       tmp_path / "r1", check=False)
-    assert rc != 0 and "1 beams of the system are not in" in lammps_error(out)
-    # one beam of the file not in the system: a pair of discs that has none
-    have = {tuple(int(v) for v in s.split()[:2]) for s in lines[k:k + nb]}
-    a, b = next((1, j) for j in range(300, 1, -1) if (1, j) not in have)
-    w = lines[k].split()
-    more = "\n".join(lines[:k] + [" ".join([str(a), str(b)] + w[2:])] + lines[k:])
-    (tmp_path / "make" / "more.beams").write_text(more.replace(f"{nb} beams", f"{nb + 1} beams"))
-    rc, out = run_lmp(reread.format(cut=CUT, readbeams="icedem/read_beams ../make/more.beams"),
-                      tmp_path / "r2", check=False, nprocs=2)
     assert rc != 0
-    assert f"1 beams of ../make/more.beams are not in the system (e.g. {a}-{b})" \
+    assert f"the beam between atoms {a} and {b} has no line in section IcedemBeams" \
         in lammps_error(out)
+    # a section cut short: LAMMPS' own error
+    (tmp_path / "make" / "short.data").write_text("\n".join(head + sec[1:]) + "\n")
+    rc, out = run_lmp(reread.format(cut=CUT, data=f"../make/short.data {SECTION}"),
+                      tmp_path / "r0", check=False)
+    assert rc != 0 and "Unexpected end of data file while reading section IcedemBeams" in out
+    # a line for a pair that has no beam, in place of a real one
+    have = {tuple(int(v) for v in s.split()[:2]) for s in sec}
+    c, e = next((1, j) for j in range(300, 1, -1) if (1, j) not in have)
+    w = sec[0].split()
+    more = head + [" ".join([str(c), str(e)] + w[2:])] + sec[1:]
+    (tmp_path / "make" / "more.data").write_text("\n".join(more) + "\n")
+    rc, out = run_lmp(reread.format(cut=CUT, data=f"../make/more.data {SECTION}"),
+                      tmp_path / "r2", check=False)
+    # the file now has both faults (the replaced beam is missing): either is named
+    assert rc != 0
+    assert (f"has a beam between atoms {c} and {e}, which the Bonds section does not have" in out
+            or f"the beam between atoms {a} and {b} has no line in section IcedemBeams" in out)
 
 
 # ---------------------------------------------------------------- the example lattice
@@ -294,7 +310,7 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "lattice"
 
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_example_lattice_files(tmp_path, nprocs):
-    """examples/lattice (made on 2 ranks): re-read with its beam file it is stress-free in its
+    """examples/lattice (made on 2 ranks): re-read with its beam section it is stress-free in its
     beams, and create_beams with the same C on the re-read lattice accepts exactly the beams
     it has (no new ones), on 1 and on 2 ranks."""
     sys.path.insert(0, str(EXAMPLE))
@@ -304,8 +320,7 @@ def test_example_lattice_files(tmp_path, nprocs):
     nb = len(scipy_beams(x, r, 1.1))
     d = deck_header(boundary="f f p", cutoff=8.0) + f"""bond_style icedem/beam break no
 pair_style icedem/contact
-read_data {EXAMPLE / 'lattice.data'}
-icedem/read_beams {EXAMPLE / 'lattice.beams'}
+read_data {EXAMPLE / 'lattice.data'} fix ICEDEM_BEAM_HISTORY NULL IcedemBeams
 icedem/create_beams all 1.1 1
 thermo_style custom step ebond bonds
 thermo_modify format float %.6e
