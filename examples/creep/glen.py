@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Glen's-law benchmark of fix icedem/creep (MODEL.md §3 viscous part, §8).
+"""Glen's-law benchmark of fix icedem/creep (doc/model.md §3 viscous part, §8).
 
 Runs the constant-shear-stress block of creeplib.py at several stress levels,
 measures the steady shear strain rate of each, fits log(rate) vs log(tau)
@@ -210,7 +210,7 @@ def fastslow(m=1.0, workers=2, only=None):
     return res
 
 
-G_ICE = 9.0e9 / (2 * (1 + 0.3))    # Pa, shear modulus of ice (Y = 9 GPa, nu = 0.3, MODEL.md §8)
+G_ICE = 9.0e9 / (2 * (1 + 0.3))    # Pa, shear modulus of ice (Y = 9 GPa, nu = 0.3, doc/model.md §8)
 RHO_ICE = 917.0                     # kg/m^3
 A_ICE = 3.5e-25                     # Pa^-3 s^-1 at -10 C (Glen tensor form)
 A_PHYS = 1.0                        # m: physical disc spacing of the mapping

@@ -1,6 +1,6 @@
 #!/usr/bin/env python
 """Measure the elastic moduli of random periodic beam lattices with LAMMPS
-(in.moduli) and compare with Eq. 8 (MODEL.md section 7).
+(in.moduli) and compare with Eq. 8 (doc/model.md section 7).
 
 For one relaxed random packing (diameters 0.5-2 m uniform, periodic box) and
 each C and kb/ks: Delaunay + C beams, three strain-controlled tests (xx, yy,

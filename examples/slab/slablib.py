@@ -1,4 +1,4 @@
-"""Creep of a parallel-sided slab on a slope against the Nye profile (MODEL.md §8).
+"""Creep of a parallel-sided slab on a slope against the Nye profile (doc/model.md §8).
 
 Scene (see README.md): the jittered triangular lattice of examples/creep
 (creeplib.make_lattice, same beam law, damping, creep and creation settings,

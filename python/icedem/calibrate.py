@@ -1,5 +1,5 @@
 """Calibration of the beam stiffnesses ks, kb to a target Young's modulus and
-Poisson ratio measured on the real (non-affine) lattice (MODEL.md section 7).
+Poisson ratio measured on the real (non-affine) lattice (doc/model.md section 7).
 
 Eq. 8 assumes affine strain; a random lattice is softer and has a higher nu.
 ``calibrate`` starts from Eq. 8 inverted and corrects ks, kb with the

@@ -176,7 +176,7 @@ def build_parser():
 
     sp = sub.add_parser(
         "moduli", help="Eq. 8: beam stiffnesses <-> elastic moduli",
-        description="Eq. 8 of Riikila et al. 2015 (MODEL.md section 7). Give --Y and --nu to "
+        description="Eq. 8 of Riikila et al. 2015 (doc/model.md section 7). Give --Y and --nu to "
         "get ks, kb; or --ks and --kb to get Y, nu. The beam density is --rho-b (beams per "
         "unit area) or --cC with --r-mean (rho_b = cC / r_mean^2). 2D moduli, unit depth.")
     sp.add_argument("--Y", type=float, help="Young's modulus (2D)")

@@ -1,4 +1,4 @@
-"""Measured elastic moduli of a periodic beam lattice (MODEL.md section 7).
+"""Measured elastic moduli of a periodic beam lattice (doc/model.md section 7).
 
 Three ways to get the 2D stiffness matrix C (Voigt order xx, yy, xy with the
 engineering shear strain gamma = 2 e_xy, so C66 = mu) of a lattice of discs

@@ -2,7 +2,7 @@
 
 With rho_b beams per unit area (2D, unit depth), axial stiffness ks and
 bending stiffness kb (both energies, see ``bond_style icedem/beam``), the
-affine-strain estimate of the paper (MODEL.md section 7) is
+affine-strain estimate of the paper (doc/model.md section 7) is
 
     mu     = rho_b (ks/8 + kb/4)
     lambda = rho_b (ks/8 - kb/4)
@@ -16,7 +16,7 @@ nu = lambda / (lambda + 2 mu).  Because kb >= 0 and ks > 0 the lattice can
 only reach -1 < nu <= 1/3.
 
 Eq. 8 assumes affine strain; a settled random network relaxes non-affinely
-and is softer (MODEL.md section 7), so these numbers are a starting point
+and is softer (doc/model.md section 7), so these numbers are a starting point
 for a calibration, not the measured moduli of a lattice.
 """
 
@@ -88,7 +88,7 @@ def rho_b(n_beams, area):
 
 
 def c_C(rho, radius):
-    """Dimensionless beam density c_C = rho_b <r>^2 (MODEL.md section 7:
+    """Dimensionless beam density c_C = rho_b <r>^2 (doc/model.md section 7:
     rho_b = c_C / r^2), with <r> the mean disc radius."""
     return float(rho) * float(np.mean(np.asarray(radius, float))) ** 2
 

@@ -1,4 +1,4 @@
-"""Independent numpy reference of the ICEDEM beam (MODEL.md §2) and integrator (§5).
+"""Independent numpy reference of the ICEDEM beam (doc/model.md §2) and integrator (§5).
 
 Written on purpose unlike the C++ kernel (src/ICEDEM/icedem_kernel.h), so that a
 shared mistake is unlikely:
@@ -15,12 +15,12 @@ shared mistake is unlikely:
       force on x_j  = -(dE/dl + dR/dldot) grad_j l - (dE/dalpha + dR/dalphadot) grad_j alpha
       torque on k   = -(dE/dtheta_k + dR/dthetadot_k)
   with grad_2 l = rhat, grad_2 alpha = shat / l (and the negatives for disc 1),
-  dtheta_k/dalpha = -1.  The lateral damping couple of MODEL.md §2 is the alpha
+  dtheta_k/dalpha = -1.  The lateral damping couple of doc/model.md §2 is the alpha
   part of R; everything is vectorised over beams with np.add.at.
 - pairs are evaluated in tag order: disc 1 of a beam is the one with the lower ID.
 
 Discs: m = pi rho r^2, I = m r^2 / 2 (unit depth).
-Integrators (MODEL.md §5, as fix icedem/nve does them step by step):
+Integrators (doc/model.md §5, as fix icedem/nve does them step by step):
 - symplectic Euler: v += dt F/m, x += dt v, w += dt T/I, phi += dt w, then new forces
   from the new (x, v, phi, w);
 - velocity Verlet: half kick, drift, forces from (x_new, v_half, phi_new, w_half)

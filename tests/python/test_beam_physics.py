@@ -1,5 +1,5 @@
 """Physics of bond_style icedem/beam and fix icedem/nve against closed forms and against
-the independent numpy implementation in reference.py (MODEL.md §2 and §5).
+the independent numpy implementation in reference.py (doc/model.md §2 and §5).
 
 All runs are in-process (icedem.runtime.lammps(), one rank), units si, rho = 1,
 pair_style zero: only beams act.

@@ -1,6 +1,6 @@
 r"""fix icedem/buoyancy: submerged-segment buoyancy, water drag, water level.
 
-Independent reference (MODEL.md §4): a disc of radius r whose centre is at
+Independent reference (doc/model.md §4): a disc of radius r whose centre is at
 height d above the water line has the submerged area
     A(d) = r^2 acos(d/r) - d sqrt(r^2 - d^2)   (|d| < r),  pi r^2 (d <= -r),
 buoyancy rho_w g A upward, potential U = rho_w g \int_d^inf A(s) ds (computed

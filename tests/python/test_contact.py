@@ -1,7 +1,7 @@
 """pair_style icedem/contact: overlap force, damping, bonded-pair exclusion,
 many-body sums, parallel runs, restart, mixing, errors and fix deposit.
 
-The law (MODEL.md §4): for unbonded discs i, j with d = |x_j - x_i| < R =
+The law (doc/model.md §4): for unbonded discs i, j with d = |x_j - x_i| < R =
 r_i + r_j, eps = (d - R) / R, r_hat = (x_j - x_i) / d,
     f_i = (ks eps / R + gamma ldot) r_hat,   ldot = r_hat . (v_j - v_i),
     E = 1/2 ks eps^2.

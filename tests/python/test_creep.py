@@ -1,4 +1,4 @@
-"""fix icedem/creep (MODEL.md §3, viscous part): stress-dependent sub-threshold
+"""fix icedem/creep (doc/model.md §3, viscous part): stress-dependent sub-threshold
 breaking with rate nu = nu0 (E/E_c)^m, re-creation of stress-free beams,
 rank independence, restart, errors.
 

@@ -1,4 +1,4 @@
-"""Brittle breaking of icedem/beam (MODEL.md §3): threshold, accounting,
+"""Brittle breaking of icedem/beam (doc/model.md §3): threshold, accounting,
 broken pairs become contacts, rank independence and restart."""
 
 import re

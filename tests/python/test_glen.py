@@ -1,4 +1,4 @@
-"""A small Glen's-law fit with fix icedem/creep (issue 5, MODEL.md §3 and §8).
+"""A small Glen's-law fit with fix icedem/creep (issue 5, doc/model.md §3 and §8).
 
 The scene of examples/creep (creeplib.py), smaller: a block of discs,
 periodic in x, frozen bottom row, top row loaded by a constant total shear

@@ -1,4 +1,4 @@
-"""Elastic moduli of periodic beam lattices (issue 4, MODEL.md sections 6-7).
+"""Elastic moduli of periodic beam lattices (issue 4, doc/model.md sections 6-7).
 
 - periodic Delaunay + C rule (lattice.delaunay_beams_periodic)
 - affinely deformed lattice: LAMMPS beam energy / area == Eq. 8 within 1 %,

@@ -1,4 +1,4 @@
-"""Slab on a slope with Glen creep against the Nye profile (issue 6, MODEL.md §8), reduced size.
+"""Slab on a slope with Glen creep against the Nye profile (issue 6, doc/model.md §8), reduced size.
 
 The scene of examples/slab (slablib.py): the creep-calibration lattice of
 examples/creep (24 discs periodic in x, here 16 rows: frozen bed row + 15
