@@ -221,11 +221,13 @@ void IcedemCreateBeams::command(int narg, char **arg)
   double rmax_all = 0.0;
   MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
   const double R = std::min(comm->cutghost[0], comm->cutghost[1]);
+  // R is the ghost cutoff itself (max of comm_modify cutoff and pair cutoff + skin), so
+  // the advice is 2 C r_max, no skin; rounded up so that the printed value passes.
   if (!(R >= 2.0 * C * rmax_all))
     error->all(FLERR,
                "icedem/create_beams: ghost cutoff {:.6g} shorter than the longest possible beam "
                "{:.6g} = 2 C r_max; use comm_modify cutoff {:.6g} or more",
-               R, 2.0 * C * rmax_all, 4.0 * C * rmax_all + neighbor->skin);
+               R, 2.0 * C * rmax_all, 2.0 * C * rmax_all * (1.0 + 1e-5));
 
   // bins of all group discs, owned and ghost
   std::vector<int> gidx;
