@@ -25,3 +25,20 @@ def plugin_dir() -> str:
 def plugin_path() -> str:
     """Full path of the plugin library."""
     return str(Path(plugin_dir()) / "icedemplugin.so")
+
+
+# Submodules as attributes (``import icedem; icedem.runtime.lammps()``), imported
+# on first use so that ``import icedem`` stays cheap (no numpy/MDAnalysis/matplotlib).
+_SUBMODULES = ("analysis", "calibrate", "cli", "elastic", "fragments", "io", "lattice",
+               "moduli", "plot", "runtime")
+
+
+def __getattr__(name):
+    if name in _SUBMODULES:
+        import importlib
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_SUBMODULES))
