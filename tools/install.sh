@@ -21,6 +21,6 @@ if [ "${1:-}" != "--no-example" ]; then
   "$ROOT/.venv/bin/python" make_glacier.py
   "$ROOT/.venv/bin/mpirun" -np 2 "$ROOT/.venv/bin/lmp" -in in.glacier -log log.local
   "$ROOT/.venv/bin/python" analyze.py
-  echo "Main example done: examples/glacier/log.local and glacier_*.png" \
+  echo "Main example done: examples/glacier/log.local and output/glacier_*.png" \
        "(reference log: examples/glacier/log.14Dec26.glacier.g++.2)"
 fi

@@ -3,6 +3,8 @@
 
 Reads dump.glacier (id type x y radius vx vy c_frag c_nb every `every`
 steps) and breaks.glacier (break events, compute icedem/breaks), and writes
+into output/ (git-ignored; --prefix output/glacier; the committed figures of
+the reference run are in reference/, a name this script does not write):
   - glacier_snapshots.png : four snapshots, discs coloured by fragment
                             (icedem.plot.plot_frame; body grey)
   - glacier_damage.png    : one snapshot coloured by speed and by damage
@@ -22,10 +24,12 @@ creep rule and detached again is not counted twice).  Every other fragment of
 at least --min-berg discs present in a frame is an iceberg in the table.
 
     python analyze.py [--dump dump.glacier] [--events breaks.glacier] [--dt 2e-4] [--no-gif]
+                      [--prefix output/glacier]
 """
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -38,19 +42,32 @@ from icedem.io import iter_dump, read_break_events  # noqa: E402
 from icedem.plot import FragmentColors, animate, plot_frame, plot_size_distribution  # noqa: E402
 
 
+OUTPUTS = ("_snapshots.png", "_damage.png", "_calving.png", "_bergs.png", "_calving.gif",
+           "_results.txt")
+DEFAULT_PREFIX = "output/glacier"
+
+
+def output_paths(prefix=DEFAULT_PREFIX):
+    """The files main() may write for this prefix (tests/python/test_example_outputs.py
+    checks that git ignores them)."""
+    return [f"{prefix}{s}" for s in OUTPUTS]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--dump", default="dump.glacier")
     ap.add_argument("--events", default="breaks.glacier")
     ap.add_argument("--dt", type=float, default=2.0e-4, help="time step of the run (s)")
     ap.add_argument("--min-berg", type=int, default=5)
-    ap.add_argument("--prefix", default="glacier")
+    ap.add_argument("--prefix", default=DEFAULT_PREFIX,
+                    help="output names: PREFIX_snapshots.png, ... (default output/glacier)")
     ap.add_argument("--water", type=float, default=100.0, help="water level (m) for the figures")
     ap.add_argument("--no-gif", action="store_true", help="no animation")
     ap.add_argument("--gif-every", type=int, default=2, help="every K-th frame in the GIF")
     ap.add_argument("--gif-box", type=float, nargs=4, default=(450.0, 640.0, -3.0, 125.0),
                     metavar=("XLO", "XHI", "YLO", "YHI"), help="region shown in the GIF (m)")
     a = ap.parse_args(argv)
+    Path(a.prefix).parent.mkdir(parents=True, exist_ok=True)
 
     frames = list(iter_dump(a.dump))
     if not frames:
