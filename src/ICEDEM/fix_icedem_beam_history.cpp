@@ -26,6 +26,8 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
+static constexpr double BIG = 1.0e300;
+
 static_assert(FixIcedemBeamHistory::NHIST == 1 + ICEDEM::REF_SIZE, "history layout");
 
 /* ---------------------------------------------------------------------- */
@@ -123,32 +125,73 @@ void FixIcedemBeamHistory::setup_pre_neighbor()
   const int *num_bond = atom->num_bond;
   tagint **bond_atom = atom->bond_atom;
   int **bond_type = atom->bond_type;
+  const tagint *tag = atom->tag;
   double **x = atom->x;
   const double cut = MAX(comm->cutghostuser, neighbor->cutneighmax);
 
   double lmax = 0.0;
-  int missing = 0;
+  tagint miss[2] = {0, 0};    // a beam whose partner is not here (owned atom, partner)
   for (int i = 0; i < nlocal; i++)
     for (int m = 0; m < num_bond[i]; m++) {
       if (bond_type[i][m] <= 0) continue;
       int j = atom->map(bond_atom[i][m]);
-      if (j < 0) {
-        missing = 1;
+      // (a map entry of a deleted atom may be stale: check the index and tag)
+      if (j < 0 || j >= nlocal + atom->nghost || tag[j] != bond_atom[i][m]) {
+        if (!miss[0] || tag[i] < miss[0]) {
+          miss[0] = tag[i];
+          miss[1] = bond_atom[i][m];
+        }
         continue;
       }
       j = domain->closest_image(i, j);
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       lmax = MAX(lmax, sqrt(dx * dx + dy * dy + dz * dz));
     }
-  double all[2] = {lmax, (double) missing}, tmp[2] = {lmax, (double) missing};
-  MPI_Allreduce(tmp, all, 2, MPI_DOUBLE, MPI_MAX, world);
-  if (all[1] > 0.0 || all[0] > cut)
+  double all = 0.0;
+  MPI_Allreduce(&lmax, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+
+  // a partner that is not even a ghost: either it no longer exists (lost),
+  // or it is farther than the ghost cutoff (say how far)
+  tagint first = miss[0] ? miss[0] : MAXTAGINT, firstall = 0;
+  MPI_Allreduce(&first, &firstall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (firstall != MAXTAGINT) {
+    tagint pair[2] = {0, 0}, pairall[2] = {0, 0};
+    if (miss[0] == firstall) {
+      pair[0] = miss[0];
+      pair[1] = miss[1];
+    }
+    MPI_Allreduce(pair, pairall, 2, MPI_LMP_TAGINT, MPI_MAX, world);
+    // the owners of the two atoms give their positions
+    double pos[4] = {-BIG, -BIG, -BIG, -BIG}, posall[4];
+    for (int e = 0; e < 2; e++) {
+      const int k = atom->map(pairall[e]);
+      if (k >= 0 && k < nlocal && tag[k] == pairall[e]) {
+        pos[2 * e] = x[k][0];
+        pos[2 * e + 1] = x[k][1];
+      }
+    }
+    MPI_Allreduce(pos, posall, 4, MPI_DOUBLE, MPI_MAX, world);
+    if (posall[2] == -BIG)
+      error->all(FLERR,
+                 "bond_style icedem/beam: atom {} of the beam between atoms {} and {} does not "
+                 "exist (lost: it left the box through a non-periodic boundary, or was deleted "
+                 "without its beams)", pairall[1], MIN(pairall[0], pairall[1]),
+                 MAX(pairall[0], pairall[1]));
+    double dx = posall[2] - posall[0], dy = posall[3] - posall[1], dz = 0.0;
+    domain->minimum_image(FLERR, dx, dy, dz);
+    const double len = sqrt(dx * dx + dy * dy);
+    error->all(FLERR,
+               "bond_style icedem/beam: the beam between atoms {} and {} is {:.6g} long, beyond "
+               "the communication cutoff {:.6g} (atom {} is not a ghost of atom {}'s rank); use "
+               "comm_modify cutoff {:.6g} or larger (beam length plus skin, with margin)",
+               MIN(pairall[0], pairall[1]), MAX(pairall[0], pairall[1]), len, cut, pairall[1],
+               pairall[0], 1.25 * MAX(len, all) + neighbor->skin);
+  }
+  if (all > cut)
     error->all(FLERR,
                "bond_style icedem/beam: communication cutoff {:.6g} is shorter than the longest "
-               "beam{}; use comm_modify cutoff {:.6g} (longest beam plus skin, with margin)",
-               cut, all[1] > 0.0 ? " (a beam partner is not even a ghost atom)"
-                                 : fmt::format(" ({:.6g})", all[0]),
-               (all[0] > 0.0 ? 1.25 * all[0] : 2.0 * cut) + neighbor->skin);
+               "beam ({:.6g}); use comm_modify cutoff {:.6g} (longest beam plus skin, with margin)",
+               cut, all, 1.25 * all + neighbor->skin);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -38,12 +38,9 @@ DOC = ROOT / "doc"
 
 DIRECTIVE = re.compile(r"<!--\s*doc-test:\s*(\w+)\s*(.*?)\s*-->")
 
-# Pages whose markdown this branch may not change (work in progress elsewhere): the
-# directive their block would carry.  Key: (page, index of the block among the page's
-# fenced blocks).  Move the directive into the page and drop it here when it is edited.
-EXTERNAL_DIRECTIVES = {
-    ("beam_state.md", 1): ("skip", "two decks in one block (write, then read in another deck)"),
-}
+# Directives for blocks whose page cannot carry them.  Key: (page, index of the block
+# among the page's fenced blocks).
+EXTERNAL_DIRECTIVES = {}
 
 
 @dataclass

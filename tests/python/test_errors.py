@@ -164,8 +164,61 @@ run 0
     assert rc != 0
     errs = re.findall(r"^ERROR.*$", out, re.M)
     assert len(errs) == 1, errs
-    assert re.search(r"communication cutoff 1\.5 is shorter than the longest beam", errs[0])
+    # the partner's nearest ghost image is 5.5 away: the advice covers it
+    assert re.search(r"communication cutoff 1\.5 is shorter than the longest beam \(5\.5\)",
+                     errs[0]), errs[0]
+    need = float(re.search(r"use comm_modify cutoff (\S+)", errs[0]).group(1))
+    assert need > 5.5
     assert "Bond atoms missing" not in out
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_lost_beam_partner_is_named(tmp_path, nprocs):
+    """A beam whose partner no longer exists (deleted, or lost through a
+    non-periodic boundary) is reported as that, not as a cutoff problem (in a
+    box periodic in x or y LAMMPS' image check reports it first)."""
+    write_data(tmp_path / "data.three", [[1.0, 1.0], [2.0, 1.0], [6.0, 1.0]], [0.5] * 3,
+               bonds=[(1, 2), (2, 3)], box=(0.0, 10.0, 0.0, 2.0))
+    deck = deck_header(cutoff=3.0, boundary="f f p") + f"""read_data data.three
+set group all density/disc 1.0
+pair_style zero 1.0
+pair_coeff * *
+bond_style icedem/beam
+bond_coeff {GOOD_COEFF}
+fix 1 all icedem/nve
+group gone id 3
+delete_atoms group gone compress no
+run 0
+"""
+    rc, out = run_lmp(deck, tmp_path, nprocs=nprocs, check=False, timeout=60)
+    assert rc != 0
+    errs = re.findall(r"^ERROR.*$", out, re.M)
+    assert len(errs) == 1, errs
+    assert "atom 3 of the beam between atoms 2 and 3 does not exist (lost" in errs[0], errs[0]
+
+
+def test_far_beam_partner_is_named(tmp_path):
+    """On 2 ranks in a fixed box, a beam longer than the ghost cutoff: its partner is
+    not a ghost; the message names the beam, its length and a cutoff that covers it."""
+    write_data(tmp_path / "data.far", [[1.0, 1.0], [8.0, 1.0]], [0.5, 0.5], bonds=[(1, 2)],
+               box=(0.0, 10.0, 0.0, 2.0))
+    deck = deck_header(cutoff=1.5, boundary="f f p") + f"""read_data data.far
+set group all density/disc 1.0
+pair_style zero 1.0
+pair_coeff * *
+bond_style icedem/beam
+bond_coeff {GOOD_COEFF}
+fix 1 all icedem/nve
+run 0
+"""
+    rc, out = run_lmp(deck, tmp_path, nprocs=2, check=False, timeout=60)
+    assert rc != 0
+    errs = re.findall(r"^ERROR.*$", out, re.M)
+    assert len(errs) == 1, errs
+    assert re.search(r"the beam between atoms 1 and 2 is 7 long, beyond the communication "
+                     r"cutoff 1\.5", errs[0]), errs[0]
+    need = float(re.search(r"use comm_modify cutoff (\S+)", errs[0]).group(1))
+    assert need > 7.0
 
 
 def test_zero_mass_in_process(datadir):
