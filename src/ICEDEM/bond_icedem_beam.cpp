@@ -14,6 +14,8 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_icedem_beam_history.h"
+#include "icedem_beam_geometry.h"
+#include "icedem_names.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -33,14 +35,13 @@ using ICEDEM::BeamBlockOut;
 using ICEDEM::BeamResult;
 using ICEDEM::Vec2;
 
-static const char HISTORY_ID[] = "ICEDEM_BEAM_HISTORY";
-
 /* ---------------------------------------------------------------------- */
 
 BondIcedemBeam::BondIcedemBeam(LAMMPS *lmp) :
     Bond(lmp), ks(nullptr), kb(nullptr), smu(nullptr), bmu(nullptr), ecrit(nullptr),
-    coeffs(nullptr), lmax_type(nullptr), damped(false), criterion(BREAK_ENERGY),
-    threshold(nullptr), history(nullptr), repair_off(false), nrepaired(0)
+    coeffs(nullptr), lmax_type(nullptr), damped(false), crit(ICEDEM::MEASURE_ENERGY),
+    threshold(nullptr), history(nullptr), repair_off(false), nrepaired(0), benergy(nullptr),
+    maxbenergy(0), energy_step(-1), benergy_step(-1), benergy_build(-1)
 {
   partial_flag = 1;
   writedata = 1;
@@ -64,30 +65,21 @@ BondIcedemBeam::~BondIcedemBeam()
     memory->destroy(threshold);
     delete[] coeffs;
   }
+  memory->destroy(benergy);
   // the beam history fix stays: a bond_style command given again (another
   // break mode, say) keeps every beam's reference state
 }
 
 /* ----------------------------------------------------------------------
-   the internal fix that holds the beams' reference state.  Made by the
-   bond_style command, also before the box exists (bond_style before
-   read_data, so that read_data ... fix ICEDEM_BEAM_HISTORY NULL IcedemBeams
-   can fill it): LAMMPS allows only a few fix styles before the box, so the
-   box flag is raised for the moment of its creation (the fix needs no box).
-   After read_restart the style is made without settings(): init_style()
-   calls this.
+   the internal fix that holds the beams' reference state, made by the
+   bond_style command (also before the box: see FixIcedemBeamHistory::get);
+   after read_restart the style is made without settings(): init_style()
+   calls this
 ------------------------------------------------------------------------- */
 
 FixIcedemBeamHistory *BondIcedemBeam::ensure_history()
 {
-  auto fix = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
-  if (!fix) {
-    const int box = domain->box_exist;
-    domain->box_exist = 1;
-    fix = dynamic_cast<FixIcedemBeamHistory *>(
-        modify->add_fix(fmt::format("{} all {}", HISTORY_ID, HISTORY_ID)));
-    domain->box_exist = box;
-  }
+  auto fix = FixIcedemBeamHistory::get(lmp, true);
   if (!fix) error->all(FLERR, "bond_style icedem/beam could not create its history fix");
   return fix;
 }
@@ -120,17 +112,17 @@ void BondIcedemBeam::allocate()
 
 void BondIcedemBeam::settings(int narg, char **arg)
 {
-  criterion = BREAK_ENERGY;
+  crit = ICEDEM::MEASURE_ENERGY;
   int iarg = 0;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "break") == 0) {
       if (iarg + 1 >= narg)
         error->all(FLERR,
                    "bond_style icedem/beam: keyword break needs energy, strain, stress or no");
-      if (strcmp(arg[iarg + 1], "energy") == 0) criterion = BREAK_ENERGY;
-      else if (strcmp(arg[iarg + 1], "strain") == 0) criterion = BREAK_STRAIN;
-      else if (strcmp(arg[iarg + 1], "stress") == 0) criterion = BREAK_STRESS;
-      else if (strcmp(arg[iarg + 1], "no") == 0) criterion = BREAK_NONE;
+      if (strcmp(arg[iarg + 1], "energy") == 0) crit = ICEDEM::MEASURE_ENERGY;
+      else if (strcmp(arg[iarg + 1], "strain") == 0) crit = ICEDEM::MEASURE_STRAIN;
+      else if (strcmp(arg[iarg + 1], "stress") == 0) crit = ICEDEM::MEASURE_STRESS;
+      else if (strcmp(arg[iarg + 1], "no") == 0) crit = ICEDEM::MEASURE_NONE;
       else
         error->all(FLERR, "bond_style icedem/beam: break {} unknown (use energy, strain, stress or no)",
                    arg[iarg + 1]);
@@ -223,7 +215,7 @@ void BondIcedemBeam::init_style()
   for (int t = 1; t <= atom->nbondtypes; t++) {
     coeffs[t] = {ks[t], kb[t], smu[t], bmu[t]};
     if (smu[t] > 0.0 || bmu[t] > 0.0) damped = true;
-    threshold[t] = (criterion == BREAK_NONE) ? 1.0 : ecrit[t];
+    threshold[t] = (crit == ICEDEM::MEASURE_NONE) ? 1.0 : ecrit[t];
   }
 
   // testing only (doc: "Testing knobs"): ICEDEM_TEST_PERTURB_THRESHOLD="RANK REL"
@@ -235,7 +227,7 @@ void BondIcedemBeam::init_style()
   if (const char *s = getenv("ICEDEM_TEST_PERTURB_THRESHOLD")) {
     int rank = -1;
     double rel = 0.0;
-    if (sscanf(s, "%d %lg", &rank, &rel) == 2 && rank == comm->me && criterion != BREAK_NONE)
+    if (sscanf(s, "%d %lg", &rank, &rel) == 2 && rank == comm->me && crit != ICEDEM::MEASURE_NONE)
       for (int t = 1; t <= atom->nbondtypes; t++) threshold[t] *= 1.0 + rel;
   }
 
@@ -302,18 +294,18 @@ void BondIcedemBeam::compute(int eflag, int vflag)
     if (damped) eval<0, true, C>();                        \
     else eval<0, false, C>();                              \
   }
-  switch (criterion) {
-    case BREAK_ENERGY: ICEDEM_EVAL(BREAK_ENERGY); break;
-    case BREAK_STRAIN: ICEDEM_EVAL(BREAK_STRAIN); break;
-    case BREAK_STRESS: ICEDEM_EVAL(BREAK_STRESS); break;
-    default: ICEDEM_EVAL(BREAK_NONE); break;
+  switch (crit) {
+    case ICEDEM::MEASURE_ENERGY: ICEDEM_EVAL(ICEDEM::MEASURE_ENERGY); break;
+    case ICEDEM::MEASURE_STRAIN: ICEDEM_EVAL(ICEDEM::MEASURE_STRAIN); break;
+    case ICEDEM::MEASURE_STRESS: ICEDEM_EVAL(ICEDEM::MEASURE_STRESS); break;
+    default: ICEDEM_EVAL(ICEDEM::MEASURE_NONE); break;
   }
 #undef ICEDEM_EVAL
 
   // rank agreement: with newton_bond off each rank decides on its own copy of
   // a beam; a break that involved a ghost end is made known to all ranks, and
   // a rank whose copy survived breaks it too (one int reduced per step)
-  if (criterion != BREAK_NONE && comm->nprocs > 1 && !repair_off) {
+  if (crit != ICEDEM::MEASURE_NONE && comm->nprocs > 1 && !repair_off) {
     int nmine = (int) ghostbreaks.size(), nall = 0;
     MPI_Allreduce(&nmine, &nall, 1, MPI_INT, MPI_SUM, world);
     if (nall) repair();
@@ -378,12 +370,20 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
   const int nbondlist = neighbor->nbondlist;
   if (nbondlist == 0) return;
   const int *bl = neighbor->bondlist[0];    // rows of (atom1, atom2, type), one block
-  double *bref = history->bref;
+  const double *bref = history->entry_refs();
   double *f0 = atom->f[0], *t0 = atom->torque[0];
   const double *x0 = atom->x[0], *v0 = atom->v[0], *w0 = atom->omega[0], *q0 = atom->quat[0];
-  const char *bsw = history->bswap;
+  const char *bsw = history->entry_swap();
   // a creep fix checks at the end of this step: keep the beam energies
-  double *ben = (history->energy_step == update->ntimestep) ? history->benergy : nullptr;
+  double *ben = nullptr;
+  if (energy_step == update->ntimestep) {
+    if (nbondlist > maxbenergy) {
+      maxbenergy = nbondlist + nbondlist / 4 + 64;
+      memory->destroy(benergy);
+      memory->create(benergy, maxbenergy, "icedem/beam:benergy");
+    }
+    ben = benergy;
+  }
 
   // three passes per block of beams: gather the inputs into arrays (the
   // per-atom arrays read through their contiguous blocks, x[0] + 3 i, ...),
@@ -420,8 +420,8 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
       // ends' IDs from memory, and a branch on their random order mispredicts)
       const int sw = -static_cast<int>(bsw[n]);
       const int a = i1 ^ ((i1 ^ i2) & sw), b = i1 ^ i2 ^ a;
-      double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
-      if (ref[ICEDEM::REF_L0] == 0.0 && !set_reference(n, i1, i2, a, b, ref)) continue;
+      const double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
+      if (ref[ICEDEM::REF_L0] == 0.0 && !set_reference(n, i1, i2)) continue;
       const double *xa = x0 + 3 * a, *xb = x0 + 3 * b;
       const double *va = v0 + 3 * a, *vb = v0 + 3 * b;
       in.dx[m] = xb[0] - xa[0];
@@ -469,7 +469,10 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
         tally(a, b, nlocal, out.energy[k], Vec2(out.fx[k], out.fy[k]), Vec2(in.dx[k], in.dy[k]));
     }
   }
-  if (ben) history->benergy_step = update->ntimestep;
+  if (ben) {
+    benergy_step = update->ntimestep;
+    benergy_build = neighbor->ncalls;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -487,7 +490,7 @@ void BondIcedemBeam::slow_beam(int n, int a, int b, const BeamBlockIn &in, int k
   const Vec2 dv(in.dvx[k], in.dvy[k]);
   const Vec2 za(in.zac[k], in.zas[k]), zb(in.zbc[k], in.zbs[k]);
   BeamResult r;
-  ICEDEM::beam_force<DAMP>(coeffs[type], history->bref + (bigint) n * ICEDEM::REF_SIZE, d, dv,
+  ICEDEM::beam_force<DAMP>(coeffs[type], history->entry_refs() + (bigint) n * ICEDEM::REF_SIZE, d, dv,
                            za, zb, in.wa[k], in.wb[k], r);
   const double measure = ICEDEM::break_measure<CRIT>(r.energy, r.eps, r.tha, r.thb,
                                                      coeffs[type].ks, coeffs[type].kb, in.l0[k]);
@@ -517,7 +520,7 @@ void BondIcedemBeam::over_threshold(int n, int a, int b, int type, const BeamRes
                "bond_style icedem/beam: beam between atoms {} and {} has non-finite strain {} or "
                "end rotations {} {} at step {}: the run blew up (time step too large?)",
                tag[a], tag[b], r.eps, r.tha, r.thb, update->ntimestep);
-  if (criterion == BREAK_NONE)
+  if (crit == ICEDEM::MEASURE_NONE)
     error->one(FLERR,
                "bond_style icedem/beam: beam between atoms {} and {} has strain {:.6g} (|strain| "
                "> 1) at step {} with break no: the run is unstable (time step too large?)",
@@ -536,7 +539,7 @@ void BondIcedemBeam::over_threshold(int n, int a, int b, int type, const BeamRes
 void BondIcedemBeam::break_one(int n, int a, int b, int type, const BeamResult &r,
                                const Vec2 &d)
 {
-  if (!history->break_beam(n, a, b, true) || !history->events_wanted) return;
+  if (!history->break_beam(n, a, b, true) || !history->events_wanted()) return;
   const int ia = (a < atom->nlocal) ? a : atom->map(atom->tag[a]);
   double **x = atom->x;
   IcedemBreakEvent ev;
@@ -551,7 +554,7 @@ void BondIcedemBeam::break_one(int n, int a, int b, int type, const BeamResult &
   ev.mode = 3;
   if (eaxial >= ebend && r.eps > 0.0) ev.mode = 1;
   else if (eaxial >= ebend && r.eps < 0.0) ev.mode = 2;
-  history->events.push_back(ev);
+  history->record_event(ev);
 }
 
 /* ----------------------------------------------------------------------
@@ -578,12 +581,12 @@ void BondIcedemBeam::repair()
   MPI_Allgatherv(ghostbreaks.data(), nmine, MPI_LMP_TAGINT, allbreaks.data(), gcounts.data(),
                  gdispls.data(), MPI_LMP_TAGINT, world);
 
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  double **omega = atom->omega, **torque = atom->torque, **quat = atom->quat;
+  double **f = atom->f, **torque = atom->torque;
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
+  const double *bref = history->entry_refs();
   BeamResult r;
   for (int k = 0; k + 1 < total; k += 2) {
     const tagint ids[2] = {allbreaks[k], allbreaks[k + 1]};
@@ -593,18 +596,10 @@ void BondIcedemBeam::repair()
       for (int n = history->first_entry(i); n < nbondlist && bondlist[n][0] == i; n++) {
         const int type = bondlist[n][2];
         if (type <= 0 || tag[bondlist[n][1]] != ids[1 - e]) continue;
-        int a = bondlist[n][0], b = bondlist[n][1];
-        if (tag[a] > tag[b]) std::swap(a, b);
-        const double *ref = history->bref + (bigint) n * ICEDEM::REF_SIZE;
-        const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
-        const Vec2 dv(v[b][0] - v[a][0], v[b][1] - v[a][1]);
-        const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
-        const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
-        if (damped)
-          ICEDEM::beam_force<true>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2], r);
-        else
-          ICEDEM::beam_force<false>(coeffs[type], ref, d, dv, za, zb, omega[a][2], omega[b][2],
-                                    r);
+        const ICEDEM::BeamEnds be = ICEDEM::beam_ends(atom, bondlist[n][0], bondlist[n][1]);
+        const int a = be.a, b = be.b;
+        const Vec2 &d = be.d;
+        ICEDEM::beam_eval(coeffs[type], bref + (bigint) n * ICEDEM::REF_SIZE, be, damped, r);
         // take back what this copy gave (x - y == x + (-y): the same bits)
         add_forces(f[0], torque[0], a, b, nlocal, -r.fa.x(), -r.fa.y(), -r.ta, -r.tb);
         if (evflag) tally(a, b, nlocal, -r.energy, -r.fa, d);
@@ -619,39 +614,35 @@ void BondIcedemBeam::repair()
    first sight of a beam: make it stress-free in the current configuration
 ------------------------------------------------------------------------- */
 
-bool BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *ref)
+bool BondIcedemBeam::set_reference(int n, int i1, int i2)
 {
   // the twin entry of a beam through a periodic boundary may have set it already
-  double *stored = history->ref(i1, history->bslot[n]);
-  if (stored[ICEDEM::REF_L0] != 0.0) {
-    memcpy(ref, stored, ICEDEM::REF_SIZE * sizeof(double));
+  const double *stored = history->stored_reference(n);
+  if (stored) {
+    history->set_reference(n, i1, i2, stored);
     return true;
   }
-  double **x = atom->x;
-  double **quat = atom->quat;
-  const Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
-  const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
-  const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
-  if (!ICEDEM::beam_reference(d, za, zb, ref)) {
+  const ICEDEM::BeamEnds be = ICEDEM::beam_ends(atom, i1, i2);
+  double ref[ICEDEM::REF_SIZE];
+  if (!ICEDEM::beam_reference(be.d, be.za, be.zb, ref)) {
     // at the start of a run every rank reaches compute(): report it once,
     // collectively, after the loop (error->one output can be lost in the
     // abort on more than one rank); later in a run only this rank knows
     if (update->setupflag) {
       if (!zerolen[0]) {
-        zerolen[0] = atom->tag[a];
-        zerolen[1] = atom->tag[b];
+        zerolen[0] = atom->tag[be.a];
+        zerolen[1] = atom->tag[be.b];
       }
       return false;
     }
     error->one(FLERR, "bond_style icedem/beam: beam between atoms {} and {} has zero length",
-               atom->tag[a], atom->tag[b]);
+               atom->tag[be.a], atom->tag[be.b]);
   }
-  memcpy(stored, ref, ICEDEM::REF_SIZE * sizeof(double));
-  history->share_reference(i1, history->bslot[n], i2);
+  history->set_reference(n, i1, i2, ref);
   // a beam that joins overlapping discs holds them apart; if it breaks, the
   // contact pair style releases the overlap at once (counted, warned at setup)
-  if (atom->radius_flag && a < atom->nlocal) {
-    const double rsum = atom->radius[a] + atom->radius[b];
+  if (atom->radius_flag && be.a < atom->nlocal) {
+    const double rsum = atom->radius[be.a] + atom->radius[be.b];
     if (ref[ICEDEM::REF_L0] < 0.9 * rsum) {
       noverlap++;
       const double ov = 1.0 - ref[ICEDEM::REF_L0] / rsum;
@@ -659,6 +650,23 @@ bool BondIcedemBeam::set_reference(int n, int i1, int i2, int a, int b, double *
     }
   }
   return true;
+}
+
+/* ----------------------------------------------------------------------
+   beam energies of a step, per bond-list entry, for fix icedem/creep: a fix
+   asks for the step it will need; the force evaluation of that step keeps
+   them; they are valid for that step until the bond list is rebuilt
+------------------------------------------------------------------------- */
+
+void BondIcedemBeam::request_energies(bigint step)
+{
+  energy_step = step;
+}
+
+const double *BondIcedemBeam::energies(bigint step) const
+{
+  return (benergy && benergy_step == step && benergy_build == neighbor->ncalls) ? benergy
+                                                                                  : nullptr;
 }
 
 /* ----------------------------------------------------------------------
@@ -749,16 +757,16 @@ void BondIcedemBeam::read_restart(FILE *fp)
 
 void BondIcedemBeam::write_restart_settings(FILE *fp)
 {
-  fwrite(&criterion, sizeof(int), 1, fp);
+  fwrite(&crit, sizeof(int), 1, fp);
 }
 
 void BondIcedemBeam::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &criterion, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&criterion, 1, MPI_INT, 0, world);
-  if (criterion < BREAK_NONE || criterion > BREAK_STRESS)
+  if (comm->me == 0) utils::sfread(FLERR, &crit, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&crit, 1, MPI_INT, 0, world);
+  if (crit < ICEDEM::MEASURE_NONE || crit > ICEDEM::MEASURE_STRESS)
     error->all(FLERR, "bond_style icedem/beam: restart file holds an unknown break mode {}",
-               criterion);
+               crit);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -792,16 +800,13 @@ double BondIcedemBeam::single(int type, double /*rsq*/, int i, int j, double &ff
   const double *ref = history->ref(owner, slot);
   if (ref[ICEDEM::REF_L0] == 0.0) return 0.0;    // not yet evaluated
 
-  int a = i, b = j;
-  if (tag[a] > tag[b]) std::swap(a, b);
-  double **x = atom->x, **quat = atom->quat;
-  double dx = x[b][0] - x[a][0], dy = x[b][1] - x[a][1], dz = 0.0;
+  ICEDEM::BeamEnds be = ICEDEM::beam_ends(atom, i, j);
+  double dx = be.d.x(), dy = be.d.y(), dz = 0.0;
   domain->minimum_image(FLERR, dx, dy, dz);
-  const Vec2 d(dx, dy), dv(0.0, 0.0);
-  const Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
-  const Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
+  be.d = Vec2(dx, dy);
+  const Vec2 &d = be.d;
   BeamResult r;
-  ICEDEM::beam_force<false>(coeffs[type], ref, d, dv, za, zb, 0.0, 0.0, r);
+  ICEDEM::beam_eval(coeffs[type], ref, be, false, r);
 
   const double l = d.norm();
   fforce = -(ks[type] * r.eps / ref[ICEDEM::REF_L0]) / l;
@@ -822,10 +827,5 @@ void *BondIcedemBeam::extract(const char *str, int &dim)
   if (strcmp(str, "s_mu") == 0) return (void *) smu;
   if (strcmp(str, "b_mu") == 0) return (void *) bmu;
   if (strcmp(str, "E_c") == 0) return (void *) ecrit;
-  // what the 5th coefficient limits: 0 none, 1 energy, 2 strain, 3 stress
-  if (strcmp(str, "criterion") == 0) {
-    dim = 0;
-    return (void *) &criterion;
-  }
   return nullptr;
 }

@@ -38,18 +38,24 @@ class BondIcedemBeam : public Bond {
   double single(int, double, int, int, double &) override;
   void *extract(const char *, int &) override;
 
+
+  // what the 5th coefficient (threshold) limits
+  ICEDEM::BreakMeasure criterion() const { return static_cast<ICEDEM::BreakMeasure>(crit); }
+  // coefficients of bond type t: ks, kb, s_mu, b_mu, and the 5th (E_c or threshold)
+  const ICEDEM::BeamCoeff &coeff(int t) const { return coeffs[t]; }
+  double coeff5(int t) const { return ecrit[t]; }
+  // beam energies of one step (fix icedem/creep): ask for the step; the force
+  // evaluation of that step keeps them per bond-list entry; energies(step)
+  // gives them while the bond list is unchanged, else nullptr
+  void request_energies(bigint step);
+  const double *energies(bigint step) const;
+
  protected:
   double *ks, *kb, *smu, *bmu, *ecrit;
   ICEDEM::BeamCoeff *coeffs;    // per type, packed for the force loop
   double *lmax_type;            // longest reference length per type (for comm)
   bool damped;                  // any type with damping > 0
-  enum Criterion {    // the same numbers as ICEDEM::BreakMeasure
-    BREAK_NONE = ICEDEM::MEASURE_NONE,
-    BREAK_ENERGY = ICEDEM::MEASURE_ENERGY,
-    BREAK_STRAIN = ICEDEM::MEASURE_STRAIN,
-    BREAK_STRESS = ICEDEM::MEASURE_STRESS
-  };
-  int criterion;                // what the 5th coefficient (threshold) limits
+  int crit;                     // ICEDEM::BreakMeasure: what the threshold limits
   double *threshold;            // per type: energy, strain or stress at which a beam
                                 // breaks; with break no: the |strain| blow-up limit 1
   FixIcedemBeamHistory *history;
@@ -61,6 +67,9 @@ class BondIcedemBeam : public Bond {
   std::vector<int> gcounts, gdispls;
   bool repair_off;                    // testing only: ICEDEM_TEST_NO_REPAIR
   bigint nrepaired;                   // copies broken by the repair on this rank
+  double *benergy;                    // beam energies per bond-list entry (on request)
+  int maxbenergy;
+  bigint energy_step, benergy_step, benergy_build;
 
   void allocate();
   FixIcedemBeamHistory *ensure_history();
@@ -74,7 +83,7 @@ class BondIcedemBeam : public Bond {
   void repair();
   static void add_forces(double *f0, double *t0, int a, int b, int nlocal, double fx, double fy,
                          double ta, double tb);
-  bool set_reference(int n, int i1, int i2, int a, int b, double *ref);
+  bool set_reference(int n, int i1, int i2);
   void tally(int a, int b, int nlocal, double ebond, const ICEDEM::Vec2 &fa,
              const ICEDEM::Vec2 &d);
 };

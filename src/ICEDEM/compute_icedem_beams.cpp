@@ -33,7 +33,7 @@ void ComputeIcedemBeams::init()
 void ComputeIcedemBeams::compute_vector()
 {
   invoked_vector = update->ntimestep;
-  auto fix = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id("ICEDEM_BEAM_HISTORY"));
+  auto fix = FixIcedemBeamHistory::get(lmp, false);
   if (!fix) error->all(FLERR, "compute icedem/beams: the beams' history is missing (no run yet?)");
   for (int k = 0; k < 3; k++) values[k] = fix->compute_vector(k);
 }

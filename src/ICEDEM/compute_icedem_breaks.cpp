@@ -39,11 +39,8 @@ ComputeIcedemBreaks::~ComputeIcedemBreaks()
 {
   memory->destroy(array_local);
   if (modify) {
-    auto fix = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id("ICEDEM_BEAM_HISTORY"));
-    if (fix) {
-      fix->events_wanted = 0;
-      fix->events.clear();
-    }
+    auto fix = FixIcedemBeamHistory::get(lmp, false);
+    if (fix) fix->want_events(false);
   }
 }
 
@@ -54,9 +51,9 @@ void ComputeIcedemBreaks::init()
   if (modify->get_compute_by_style("^icedem/breaks$").size() > 1)
     error->all(FLERR, "Only one compute icedem/breaks may be defined (each invocation takes "
                       "the events recorded since the previous one)");
-  history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id("ICEDEM_BEAM_HISTORY"));
+  history = FixIcedemBeamHistory::get(lmp, false);
   if (!history) error->all(FLERR, "compute icedem/breaks: the beams' history is missing");
-  history->events_wanted = 1;
+  history->want_events(true);
 }
 
 /* ----------------------------------------------------------------------
@@ -67,7 +64,7 @@ void ComputeIcedemBreaks::init()
 void ComputeIcedemBreaks::compute_local()
 {
   invoked_local = update->ntimestep;
-  const auto &ev = history->events;
+  const auto &ev = history->recorded_events();
   const int n = (int) ev.size();
   if (n > nmax) {
     nmax = n + n / 2 + 16;
@@ -85,11 +82,11 @@ void ComputeIcedemBreaks::compute_local()
     row[6] = (double) ev[k].mode;
   }
   size_local_rows = n;
-  history->events.clear();    // keeps its capacity: no allocation per step
+  history->clear_events();    // keeps its capacity: no allocation per step
 }
 
 double ComputeIcedemBreaks::memory_usage()
 {
   return (double) nmax * NCOL * sizeof(double) +
-      (history ? (double) history->events.capacity() * sizeof(IcedemBreakEvent) : 0.0);
+      (history ? (double) history->recorded_events().capacity() * sizeof(IcedemBreakEvent) : 0.0);
 }

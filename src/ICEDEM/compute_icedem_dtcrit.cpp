@@ -41,7 +41,6 @@
 
 using namespace LAMMPS_NS;
 
-static const char HISTORY_ID[] = "ICEDEM_BEAM_HISTORY";
 
 namespace {
 // per-disc row sums of one matrix (stiffness or damping); see bounds()
@@ -123,7 +122,7 @@ void ComputeIcedemDtcrit::init()
   history = nullptr;
   if (force->bond && force->bond_match("icedem/beam")) {
     bond = force->bond;
-    history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
+    history = FixIcedemBeamHistory::get(lmp, false);
   } else if (force->bond && comm->me == 0) {
     error->warning(FLERR, "compute icedem/dtcrit: bond style {} is not icedem/beam; its bonds "
                           "are not included", force->bond_style);
@@ -168,7 +167,7 @@ void ComputeIcedemDtcrit::bounds(bool axial, bool bending, double &lam, double &
     const double *bmu = (const double *) bond->extract("b_mu", dim);
     int **bondlist = neighbor->bondlist;
     const int nbondlist = neighbor->nbondlist;
-    const double *bref = history ? history->bref : nullptr;
+    const double *bref = history ? history->entry_refs() : nullptr;
     for (int n = 0; n < nbondlist; n++) {
       const int type = bondlist[n][2];
       if (type <= 0) continue;

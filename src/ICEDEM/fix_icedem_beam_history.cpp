@@ -13,10 +13,12 @@
 #include "memory.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "modify.h"
 #include "output.h"
 #include "update.h"
 
 #include "icedem_kernel.h"
+#include "icedem_names.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,8 +35,8 @@ static_assert(FixIcedemBeamHistory::NHIST == 1 + ICEDEM::REF_SIZE, "history layo
 /* ---------------------------------------------------------------------- */
 
 FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), events_wanted(0), hist(nullptr), bslot(nullptr), bref(nullptr),
-    bswap(nullptr), benergy(nullptr), energy_step(-1), benergy_step(-1), maxbondlist(0),
+    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bref(nullptr), bswap(nullptr),
+    want_ev(false), maxbondlist(0),
     firstentry(nullptr), maxfirst(0), nbroken_total(0),
     nbroken_step(0), laststep(-1), nbroken_pending(0)
 {
@@ -70,7 +72,6 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
   memory->destroy(bslot);
   memory->destroy(bref);
   memory->destroy(bswap);
-  memory->destroy(benergy);
   memory->destroy(firstentry);
 }
 
@@ -206,12 +207,23 @@ int FixIcedemBeamHistory::find_slot(int i, tagint partner) const
 
 /* ---------------------------------------------------------------------- */
 
-void FixIcedemBeamHistory::share_reference(int owner, int m, int partner)
+const double *FixIcedemBeamHistory::stored_reference(int n) const
 {
-  if (partner >= atom->nlocal) return;
-  const int k = find_slot(partner, atom->tag[owner]);
-  if (k < 0) return;
-  memcpy(ref(partner, k), ref(owner, m), ICEDEM::REF_SIZE * sizeof(double));
+  // the twin entry of a beam through a periodic boundary may have set it already
+  const double *stored = ref(neighbor->bondlist[n][0], bslot[n]);
+  return (stored[ICEDEM::REF_L0] != 0.0) ? stored : nullptr;
+}
+
+void FixIcedemBeamHistory::set_reference(int n, int i1, int i2, const double *r)
+{
+  const size_t bytes = ICEDEM::REF_SIZE * sizeof(double);
+  memcpy(&bref[(bigint) n * ICEDEM::REF_SIZE], r, bytes);
+  const int m = bslot[n];
+  if (r == slot_ref(i1, m)) return;    // set by the twin entry: slots done
+  memcpy(slot_ref(i1, m), r, bytes);
+  if (i2 >= atom->nlocal) return;
+  const int k = find_slot(i2, atom->tag[i1]);
+  if (k >= 0) memcpy(slot_ref(i2, k), r, bytes);
 }
 
 /* ----------------------------------------------------------------------
@@ -257,11 +269,9 @@ void FixIcedemBeamHistory::post_neighbor()
     memory->destroy(bslot);
     memory->destroy(bref);
     memory->destroy(bswap);
-    memory->destroy(benergy);
-    memory->create(bslot, maxbondlist, "icedem/beam:bslot");
+      memory->create(bslot, maxbondlist, "icedem/beam:bslot");
     memory->create(bref, (bigint) maxbondlist * ICEDEM::REF_SIZE, "icedem/beam:bref");
     memory->create(bswap, maxbondlist, "icedem/beam:bswap");
-    memory->create(benergy, maxbondlist, "icedem/beam:benergy");
   }
   if (atom->nlocal > maxfirst) {
     maxfirst = atom->nmax;
@@ -301,7 +311,6 @@ void FixIcedemBeamHistory::post_neighbor()
     }
     if (bad) break;
   }
-  benergy_step = -1;    // entries renumbered
   if (bad || n != nbondlist)
     error->one(FLERR,
                "bond_style icedem/beam: bond list of step {} does not match the atoms' bonds "
@@ -346,7 +355,7 @@ void FixIcedemBeamHistory::set_arrays(int i)
       if (atom->bond_atom[i][m] == it->partner && atom->bond_type[i][m] != 0) bonded = true;
     if (!bonded)
       error->one(FLERR, "read_data: section {} has a beam between atoms {} and {}, which the "
-                 "Bonds section does not have", DATA_SECTION, MIN(self, it->partner),
+                 "Bonds section does not have", ICEDEM::BEAM_DATA_SECTION, MIN(self, it->partner),
                  MAX(self, it->partner));
   }
   for (int m = 0; m < atom->num_bond[i] && m < nslot; m++) {
@@ -356,9 +365,9 @@ void FixIcedemBeamHistory::set_arrays(int i)
     while (it != last && it->partner != partner) ++it;
     if (it == last)
       error->one(FLERR, "read_data: the beam between atoms {} and {} has no line in section {}",
-                 MIN(self, partner), MAX(self, partner), DATA_SECTION);
+                 MIN(self, partner), MAX(self, partner), ICEDEM::BEAM_DATA_SECTION);
     hist[i][m * NHIST + HTAG] = (double) partner;
-    memcpy(ref(i, m), it->ref, sizeof(it->ref));
+    memcpy(slot_ref(i, m), it->ref, sizeof(it->ref));
   }
   // all lines placed: later new atoms (another read_data, create_atoms) start empty
   datarec_used += nrec;
@@ -780,7 +789,7 @@ void FixIcedemBeamHistory::write_data_section_pack(int /*mth*/, double **buf)
 void FixIcedemBeamHistory::write_data_section_keyword(int /*mth*/, FILE *fp)
 {
   utils::print(fp, "\n{} # id1 id2 l0 u1_c u1_s u2_c u2_s: beam rest state, lab frame "
-               "(read_data FILE fix {} NULL {})\n\n", DATA_SECTION, id, DATA_SECTION);
+               "(read_data FILE fix {} NULL {})\n\n", ICEDEM::BEAM_DATA_SECTION, id, ICEDEM::BEAM_DATA_SECTION);
 }
 
 void FixIcedemBeamHistory::write_data_section(int /*mth*/, FILE *fp, int n, double **buf,
@@ -840,7 +849,7 @@ void FixIcedemBeamHistory::read_data_section(char *keyword, int n, char *buf, ta
         continue;
       }
       h[m * NHIST + HTAG] = (double) partner;
-      memcpy(ref(i, m), v, sizeof(v));
+      memcpy(slot_ref(i, m), v, sizeof(v));
       DataRecord rec;
       rec.self = ids[e];
       rec.partner = partner;
@@ -854,4 +863,79 @@ void FixIcedemBeamHistory::read_data_section(char *keyword, int n, char *buf, ta
     error->one(FLERR, "read_data: section {} has more beams for atom {} or {} than it has bond "
                "slots ({} such lines); is the section from another data file?", keyword, miss[0],
                miss[1], missing);
+}
+
+/* ----------------------------------------------------------------------
+   the history fix of this instance.  Made by the bond_style command, also
+   before the box exists (bond_style before read_data, so that read_data ...
+   fix ICEDEM_BEAM_HISTORY NULL IcedemBeams can fill it): LAMMPS allows only
+   a few fix styles before the box, so the box flag is raised for the moment
+   of its creation (this fix needs no box).
+------------------------------------------------------------------------- */
+
+FixIcedemBeamHistory *FixIcedemBeamHistory::get(LAMMPS *lmp, bool create)
+{
+  auto fix = dynamic_cast<FixIcedemBeamHistory *>(lmp->modify->get_fix_by_id(ICEDEM::BEAM_HISTORY_ID));
+  if (fix || !create) return fix;
+  const int box = lmp->domain->box_exist;
+  lmp->domain->box_exist = 1;
+  fix = dynamic_cast<FixIcedemBeamHistory *>(lmp->modify->add_fix(
+      fmt::format("{} all {}", ICEDEM::BEAM_HISTORY_ID, ICEDEM::BEAM_HISTORY_ID)));
+  lmp->domain->box_exist = box;
+  return fix;
+}
+
+void FixIcedemBeamHistory::want_events(bool on)
+{
+  want_ev = on;
+  if (!on) events.clear();
+}
+
+/* ---------------------------------------------------------------------- */
+
+bool FixIcedemBeamHistory::has_beam(int i, tagint partner) const
+{
+  const int nb = atom->num_bond[i];
+  for (int m = 0; m < nb; m++)
+    if (atom->bond_atom[i][m] == partner && atom->bond_type[i][m] > 0) return true;
+  return false;
+}
+
+FixIcedemBeamHistory::AddResult FixIcedemBeamHistory::add_beam(int i, tagint partner, int btype,
+                                                               const double *r)
+{
+  if (has_beam(i, partner)) return ADD_EXISTS;
+  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
+  const int m = atom->num_bond[i];
+  if (m >= atom->bond_per_atom || m >= nslot) return ADD_NO_BOND_SLOT;
+
+  // 1-2 special list: insert after the existing 1-2 entries, shift 1-3/1-4
+  int *ns = atom->nspecial[i];
+  tagint *sp = atom->special[i];
+  bool special_present = false;
+  for (int k = 0; k < ns[0]; k++)
+    if (sp[k] == partner) special_present = true;
+  if (!special_present) {
+    if (ns[2] >= atom->maxspecial) return ADD_NO_SPECIAL_SLOT;
+    for (int q = ns[2]; q > ns[0]; q--) sp[q] = sp[q - 1];
+    sp[ns[0]] = partner;
+    ns[0]++;
+    ns[1]++;
+    ns[2]++;
+  }
+
+  atom->bond_type[i][m] = btype;
+  atom->bond_atom[i][m] = partner;
+  atom->num_bond[i] = m + 1;
+
+  // the slot: partner tag and reference (or "not yet seen", l0 = 0); also
+  // forget any stale copy of an earlier beam to the same partner further
+  // down the slots, so align_slots() cannot pick it up
+  double *h = hist[i];
+  for (int k = m + 1; k < nslot; k++)
+    if (h[k * NHIST + HTAG] == (double) partner) h[k * NHIST + HTAG] = 0.0;
+  for (int q = 0; q < NHIST; q++) h[m * NHIST + q] = 0.0;
+  h[m * NHIST + HTAG] = (double) partner;
+  if (r) memcpy(slot_ref(i, m), r, ICEDEM::REF_SIZE * sizeof(double));
+  return ADD_OK;
 }

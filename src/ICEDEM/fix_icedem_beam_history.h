@@ -80,14 +80,31 @@ class FixIcedemBeamHistory : public Fix {
   void write_data_section(int, FILE *, int, double **, int) override;
   void read_data_section(char *, int, char *, tagint) override;
   bigint read_data_skip_lines(char *) override;
-  static constexpr const char *DATA_SECTION = "IcedemBeams";
 
-  // reference state of the bond in slot m of atom i
-  double *ref(int i, int m) { return &hist[i][m * NHIST + HREF]; }
+  // the history fix of this LAMMPS instance; with create, made if missing
+  // (also before the box exists: bond_style before read_data)
+  static FixIcedemBeamHistory *get(class LAMMPS *, bool create);
+
+  // ---- reference state ----------------------------------------------------
+  // per bond-list entry, REF_SIZE values each, contiguous in bond-list order
+  // (the force loop's gather), and per entry 1 if atom2 has the lower ID
+  const double *entry_refs() const { return bref; }
+  const char *entry_swap() const { return bswap; }
+  // the slot's reference of entry n if a twin entry has already set it, else nullptr
+  const double *stored_reference(int n) const;
+  // first sight of the beam of entry n (owned atom i1, partner i2): store its
+  // reference in the entry, the owned atom's slot and the partner's (if owned)
+  void set_reference(int n, int i1, int i2, const double *ref);
+  // reference of the bond in slot m of owned atom i (read-only)
+  const double *ref(int i, int m) const { return &hist[i][m * NHIST + HREF]; }
   // slot of atom i that holds the bond to partner tag, or -1
   int find_slot(int i, tagint partner) const;
-  // copy a freshly set reference of owner's slot to the partner atom's slot
-  void share_reference(int owner, int m, int partner);
+  // first bond-list entry of owned atom i (entries with bondlist[k][0] == i follow)
+  int first_entry(int i) const { return firstentry[i]; }
+  // room for new beams per atom
+  int slots() const { return nslot; }
+
+  // ---- topology edits: the one place that breaks and adds beams -----------
   // break the beam of bondlist entry n between local/ghost atoms a and b
   // (a = lower ID): turn it off in the bond list and in both owned atoms,
   // make the pair a contact from the next step on.  Either end may be a
@@ -100,28 +117,34 @@ class FixIcedemBeamHistory : public Fix {
   // bond-list entries of its owned ends); returns true on the rank that owns
   // lo (where the break is counted), false also if no active beam was found
   bool break_pair(tagint lo, tagint hi);
-  // first bond-list entry of owned atom i (entries with bondlist[k][0] == i follow)
-  int first_entry(int i) const { return firstentry[i]; }
+  enum AddResult { ADD_OK = 0, ADD_EXISTS, ADD_NO_BOND_SLOT, ADD_NO_SPECIAL_SLOT };
+  // append a beam of type btype from owned atom i to partner (atom ID): bond
+  // arrays, 1-2 special list and history slot, with reference ref (REF_SIZE
+  // values) or "not yet seen" (nullptr: stress-free at its first
+  // evaluation).  Nothing changes unless ADD_OK is returned.  With
+  // newton_bond off both owners add their side; the caller counts the beam
+  // once in atom->nbonds and forces a neighbour rebuild before the next
+  // force evaluation.
+  AddResult add_beam(int i, tagint partner, int btype, const double *ref);
+  // true if owned atom i has an active beam to partner
+  bool has_beam(int i, tagint partner) const;
 
-  // break events since compute icedem/breaks last took them (only recorded
-  // while such a compute exists: events_wanted is set by its init() and
-  // cleared by its destructor)
-  std::vector<IcedemBreakEvent> events;
-  int events_wanted;
-
-  double **hist;    // per atom: nslot * NHIST values
-  int *bslot;       // per bondlist entry: slot index in the owning atom
-  double *bref;     // per bondlist entry: copy of the reference state (REF_SIZE
-                    // values, contiguous in bond-list order for the force loop)
-  char *bswap;      // per bondlist entry: 1 if atom2 has the lower ID (is disc a)
-  // beam energies of one step, for fix icedem/creep: a fix sets energy_step
-  // to the step it will need them; the bond style then stores the elastic
-  // energy of every active entry in benergy and sets benergy_step
-  double *benergy;
-  bigint energy_step, benergy_step;
-  int nslot;        // slots per atom = atom->bond_per_atom at creation
+  // ---- break events (compute icedem/breaks) ------------------------------
+  // recorded only while wanted (set by that compute)
+  void want_events(bool on);
+  bool events_wanted() const { return want_ev; }
+  void record_event(const IcedemBreakEvent &ev) { events.push_back(ev); }
+  const std::vector<IcedemBreakEvent> &recorded_events() const { return events; }
+  void clear_events() { events.clear(); }    // keeps the capacity
 
  private:
+  double **hist;    // per atom: nslot * NHIST values
+  int *bslot;       // per bondlist entry: slot index in the owning atom
+  double *bref;     // per bondlist entry: copy of the reference state
+  char *bswap;      // per bondlist entry: 1 if atom2 has the lower ID (is disc a)
+  int nslot;        // slots per atom (follows atom->bond_per_atom)
+  std::vector<IcedemBreakEvent> events;
+  bool want_ev;
   int maxbondlist;
   int *firstentry;    // per owned atom: its first bond-list entry (or -1)
   int maxfirst;
@@ -146,6 +169,7 @@ class FixIcedemBeamHistory : public Fix {
   std::vector<tagint> fresh;
   bigint fresh_step = -1;
   bool fresh_marked = false;
+  double *slot_ref(int i, int m) { return &hist[i][m * NHIST + HREF]; }
   void set_special_bits(int i, tagint partner, bool on);
   void align_slots(int i);
   void set_slots(int n);

@@ -27,8 +27,9 @@
 #include "neighbor.h"
 #include "update.h"
 
+#include "bond_icedem_beam.h"
+#include "icedem_beam_geometry.h"
 #include "icedem_kernel.h"
-#include "icedem_topology.h"
 
 #include <algorithm>
 #include <cmath>
@@ -48,8 +49,6 @@ class NeighRequest {
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
-
-static const char HISTORY_ID[] = "ICEDEM_BEAM_HISTORY";
 
 /* ----------------------------------------------------------------------
    counter-based random numbers: splitmix64 finaliser applied to a chain of
@@ -82,7 +81,8 @@ enum { STREAM_BREAK = 1, STREAM_CREATE = 2 };
 FixIcedemCreep::FixIcedemCreep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nu0(0.0), mexp(1.0), eref(0.0), cnew(0.0), rate(0.0), maxbeams(-1), btype(1),
     seed(0), do_break(false), do_create(false), rmax(0.0), cut_create(0.0), nbroken_total(0),
-    ncreated_total(0), checked_step(-1), pending_step(-1), npending{0, 0}, history(nullptr), list(nullptr)
+    ncreated_total(0), checked_step(-1), pending_step(-1), npending{0, 0}, bond(nullptr),
+    history(nullptr), list(nullptr)
 {
   if (narg < 4) error->all(FLERR, "Illegal fix icedem/creep command: missing N (check interval)");
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -182,8 +182,9 @@ void FixIcedemCreep::init()
 {
   if (!force->bond || !force->bond_match("icedem/beam"))
     error->all(FLERR, "fix icedem/creep requires bond_style icedem/beam");
-  history = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id(HISTORY_ID));
-  if (!history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
+  bond = dynamic_cast<BondIcedemBeam *>(force->bond);
+  history = FixIcedemBeamHistory::get(lmp, false);
+  if (!bond || !history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
   // testing only (doc: fix icedem/creep, "Testing knob"): ICEDEM_TEST_ENERGY_CACHE=off
   // evaluates every beam here instead of taking the bond style's energies of
   // the step, =double doubles the taken ones (the suite shows it is used)
@@ -195,15 +196,16 @@ void FixIcedemCreep::init()
   if (btype > atom->nbondtypes)
     error->all(FLERR, "fix icedem/creep: btype {} is not a bond type", btype);
   if (do_break && eref <= 0.0) {
-    int dim;
-    auto crit = (const int *) force->bond->extract("criterion", dim);
     // the rate needs an energy scale: the 5th bond coefficient is one only
     // with break energy (or break no)
-    if (crit && (*crit == 2 || *crit == 3))
+    const auto c = bond->criterion();
+    if (c == ICEDEM::MEASURE_STRAIN || c == ICEDEM::MEASURE_STRESS) {
+      const char *what = (c == ICEDEM::MEASURE_STRAIN) ? "strain" : "stress";
       error->all(FLERR,
                  "fix icedem/creep: with bond_style icedem/beam break {} the 5th bond coefficient "
                  "is a {}, not the energy E_c of the creep rate: give it with keyword energy E",
-                 *crit == 2 ? "strain" : "stress", *crit == 2 ? "strain" : "stress");
+                 what, what);
+    }
   }
 
   const int nlocal = atom->nlocal;
@@ -226,12 +228,12 @@ void FixIcedemCreep::init()
                  "fix icedem/creep: maxbeams {} is below the current coordination (a disc of "
                  "the group has {} beams)",
                  maxbeams, all);
-    if (maxbeams > atom->bond_per_atom || maxbeams > history->nslot)
+    if (maxbeams > atom->bond_per_atom || maxbeams > history->slots())
       error->all(FLERR,
                  "fix icedem/creep: maxbeams {} exceeds the bond capacity per atom ({}); raise "
                  "extra/bond/per/atom (read_data or create_box) to at least {} more",
-                 maxbeams, MIN(atom->bond_per_atom, history->nslot),
-                 maxbeams - MIN(atom->bond_per_atom, history->nslot));
+                 maxbeams, MIN(atom->bond_per_atom, history->slots()),
+                 maxbeams - MIN(atom->bond_per_atom, history->slots()));
     if (maxbeams > atom->maxspecial)
       error->all(FLERR,
                  "fix icedem/creep: maxbeams {} exceeds the special-list capacity per atom ({}); "
@@ -261,7 +263,7 @@ void FixIcedemCreep::init()
   // a check decided in setup() takes the energies of the setup's forces
   const bigint step = update->ntimestep;
   if (step > 0 && step % nevery == 0 && checked_step != step && pending_step < 0)
-    history->energy_step = step;
+    bond->request_energies(step);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -283,7 +285,7 @@ void FixIcedemCreep::setup(int /*vflag*/)
   const bigint step = update->ntimestep;
   if (step > 0 && step % nevery == 0 && checked_step != step && pending_step < 0) decide();
   // the bond style keeps the beam energies of the steps this fix checks
-  history->energy_step = (step / nevery + 1) * nevery;
+  bond->request_energies((step / nevery + 1) * nevery);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -291,7 +293,7 @@ void FixIcedemCreep::setup(int /*vflag*/)
 void FixIcedemCreep::end_of_step()
 {
   decide();
-  history->energy_step = update->ntimestep + nevery;
+  bond->request_energies(update->ntimestep + nevery);
 }
 
 /* ----------------------------------------------------------------------
@@ -357,11 +359,10 @@ void FixIcedemCreep::apply()
   for (const NewBeam &nb : pend_create) {
     const int i = atom->map(nb.self);
     if (i < 0 || i >= atom->nlocal) continue;
-    if (ICEDEM::add_beam(atom, history, i, nb.partner, btype) != ICEDEM::ADD_OK) {
+    if (history->add_beam(i, nb.partner, btype, nb.ref) != FixIcedemBeamHistory::ADD_OK) {
       failed = 1;
       continue;
     }
-    memcpy(history->ref(i, atom->num_bond[i] - 1), nb.ref, sizeof(nb.ref));
     if (nb.self < nb.partner) local[1]++;
   }
   if (failed)
@@ -388,30 +389,20 @@ void FixIcedemCreep::apply()
 
 void FixIcedemCreep::creep_break()
 {
-  int dim;
-  auto ks = (const double *) force->bond->extract("ks", dim);
-  auto kb = (const double *) force->bond->extract("kb", dim);
-  auto ec = (const double *) force->bond->extract("E_c", dim);
-  if (!ks || !kb || !ec) error->all(FLERR, "fix icedem/creep: cannot read icedem/beam coefficients");
-
-  double **x = atom->x;
-  double **quat = atom->quat;
   const tagint *tag = atom->tag;
   const int *mask = atom->mask;
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
-  const double *bref = history->bref;
+  const double *bref = history->entry_refs();
   const double dtn = update->dt * nevery;
   const bigint step = update->ntimestep;
   const bool linear = (mexp == 1.0);
   // the energies the bond style computed in this step's force evaluation, on
   // the same positions and rotations (bit-identical to evaluating them here)
-  const double *ben =
-      (history->benergy_step == step && cache_mode != 1) ? history->benergy : nullptr;
+  const double *ben = (cache_mode != 1) ? bond->energies(step) : nullptr;
   const double cache_scale = (cache_mode == 2) ? 2.0 : 1.0;
 
   ICEDEM::BeamResult r;
-  const ICEDEM::Vec2 zero(0.0, 0.0);
   for (int n = 0; n < nbondlist; n++) {
     const int type = bondlist[n][2];
     if (type <= 0) continue;
@@ -424,15 +415,11 @@ void FixIcedemCreep::creep_break()
     double energy;
     if (ben) energy = cache_scale * ben[n];
     else {
-      const ICEDEM::Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
-      const ICEDEM::Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
-      const ICEDEM::Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
-      const ICEDEM::BeamCoeff c = {ks[type], kb[type], 0.0, 0.0};
-      ICEDEM::beam_force<false>(c, ref, d, zero, za, zb, 0.0, 0.0, r);
+      ICEDEM::beam_eval(bond->coeff(type), ref, ICEDEM::beam_ends(atom, a, b), false, r);
       energy = r.energy;
     }
 
-    const double ratio = energy / (eref > 0.0 ? eref : ec[type]);
+    const double ratio = energy / (eref > 0.0 ? eref : bond->coeff5(type));
     const double nu = nu0 * (linear ? ratio : std::pow(ratio, mexp));
     const double p = ICEDEM::event_probability(nu * dtn);
     const double u = uniform(seed, tag[a], tag[b], step, STREAM_BREAK);
@@ -479,7 +466,7 @@ bool FixIcedemCreep::is_bonded(int i, tagint partner) const
   // active beams only: a slot broken earlier (type 0, removed at the next
   // neighbour build) or breaking in this check does not count, so a broken
   // pair may form a new beam at once; the new beam gets its own slot
-  return ICEDEM::has_beam(atom, i, partner) && !pending_break(atom->tag[i], partner);
+  return history->has_beam(i, partner) && !pending_break(atom->tag[i], partner);
 }
 
 /* ----------------------------------------------------------------------
@@ -530,7 +517,7 @@ bigint FixIcedemCreep::create_beams()
       if (atom->bond_type[i][m] > 0) active++;
     int k = maxbeams - (active - npbreak[i]);
     k = MIN(k, atom->bond_per_atom - atom->num_bond[i]);
-    k = MIN(k, history->nslot - atom->num_bond[i]);
+    k = MIN(k, history->slots() - atom->num_bond[i]);
     k = MIN(k, atom->maxspecial - (atom->nspecial[i][2] - npbreak[i]));
     if (k <= 0) continue;
 
@@ -589,12 +576,8 @@ bigint FixIcedemCreep::create_beams()
       NewBeam nb;
       nb.self = tag[i];
       nb.partner = c.partner;
-      int a = i, b = c.j;
-      if (tag[a] > tag[b]) std::swap(a, b);
-      const ICEDEM::Vec2 d(x[b][0] - x[a][0], x[b][1] - x[a][1]);
-      const ICEDEM::Vec2 za = ICEDEM::rot_from_quat(quat[a][0], quat[a][3]);
-      const ICEDEM::Vec2 zb = ICEDEM::rot_from_quat(quat[b][0], quat[b][3]);
-      ICEDEM::beam_reference(d, za, zb, nb.ref);
+      const ICEDEM::BeamEnds be = ICEDEM::beam_ends(atom, i, c.j);
+      ICEDEM::beam_reference(be.d, be.za, be.zb, nb.ref);
       pend_create.push_back(nb);
       if (tag[i] < c.partner) count++;
     }

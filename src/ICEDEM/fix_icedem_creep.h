@@ -21,6 +21,7 @@ FixStyle(icedem/creep,FixIcedemCreep);
 namespace LAMMPS_NS {
 
 class FixIcedemBeamHistory;
+class BondIcedemBeam;
 
 // fix ID group icedem/creep N seed SEED [break NU0] [exponent M]
 //                             [create CNEW RATE] [maxbeams NB] [btype T]
@@ -77,6 +78,7 @@ class FixIcedemCreep : public Fix {
   bigint pending_step;     // step whose decided edits are not applied yet (-1: none)
   bigint npending[2];      // breaks, creations decided at pending_step (all ranks)
 
+  BondIcedemBeam *bond;
   FixIcedemBeamHistory *history;
   class NeighList *list;
   std::vector<double> thresh;    // per atom (owned + ghost): largest hash that may form

@@ -36,7 +36,6 @@
 #include "modify.h"
 #include "neighbor.h"
 
-#include "icedem_topology.h"
 
 #include <algorithm>
 #include <cmath>
@@ -206,7 +205,10 @@ void IcedemCreateBeams::command(int narg, char **arg)
   comm->exchange();
   comm->borders();
 
-  auto *hist = dynamic_cast<FixIcedemBeamHistory *>(modify->get_fix_by_id("ICEDEM_BEAM_HISTORY"));
+  // the beams' history (made here if no bond_style icedem/beam has made it yet):
+  // new beams get a slot marked "not yet seen", stress-free at their first evaluation
+  auto *hist = FixIcedemBeamHistory::get(lmp, true);
+  if (!hist) error->all(FLERR, "icedem/create_beams could not create the beam history fix");
 
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
@@ -364,14 +366,14 @@ void IcedemCreateBeams::command(int narg, char **arg)
   // capacity check before anything changes
   std::vector<int> nnew(nlocal, 0), nspec(nlocal, 0);
   for (const Edit &e : edits) {
-    if (ICEDEM::has_beam(atom, e.i, e.partner)) continue;
+    if (hist->has_beam(e.i, e.partner)) continue;
     nnew[e.i]++;
     bool insp = false;
     for (int k = 0; k < atom->nspecial[e.i][0]; k++)
       if (atom->special[e.i][k] == e.partner) insp = true;
     if (!insp) nspec[e.i]++;
   }
-  const int slots = hist ? std::min(atom->bond_per_atom, hist->nslot) : atom->bond_per_atom;
+  const int slots = atom->bond_per_atom;    // the history follows it (add_beam)
   int need[3] = {0, 0, 0};    // bond slots, special slots, beams per disc
   for (int i = 0; i < nlocal; i++) {
     if (!nnew[i]) continue;
@@ -404,10 +406,10 @@ void IcedemCreateBeams::command(int narg, char **arg)
   bigint created = 0, existing = 0;
   int failed = 0;
   for (const Edit &e : edits) {
-    const ICEDEM::AddBeamResult r = ICEDEM::add_beam(atom, hist, e.i, e.partner, btype);
-    if (r == ICEDEM::ADD_OK) {
+    const auto r = hist->add_beam(e.i, e.partner, btype, nullptr);
+    if (r == FixIcedemBeamHistory::ADD_OK) {
       if (e.low) created++;
-    } else if (r == ICEDEM::ADD_EXISTS) {
+    } else if (r == FixIcedemBeamHistory::ADD_EXISTS) {
       if (e.low) existing++;
     } else {
       failed = 1;

@@ -10,6 +10,7 @@
 #include "lammps.h"
 
 #include "bond_icedem_beam.h"
+#include "icedem_names.h"
 #include "compute_icedem_beams.h"
 #include "compute_icedem_dtcrit.h"
 #include "compute_icedem_fragments.h"
@@ -120,9 +121,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   r.v2<ComputeIcedemBreaks>("compute", "icedem/breaks",
                             "ICEDEM " ICEDEM_VERSION
                             " break events (step, IDs, position, energy, mode) as local data");
-  r.v2<FixIcedemBeamHistory>("fix", "ICEDEM_BEAM_HISTORY",
+  r.v2<FixIcedemBeamHistory>("fix", ICEDEM::BEAM_HISTORY_ID,
                              "ICEDEM " ICEDEM_VERSION " internal beam reference-state storage");
-  r.v2<FixIcedemContactHistory>("fix", "ICEDEM_CONTACT_HISTORY",
+  r.v2<FixIcedemContactHistory>("fix", ICEDEM::CONTACT_HISTORY_ID,
                                 "ICEDEM " ICEDEM_VERSION " internal contact friction history");
   r.v1<IcedemCreateBeams>("command", "icedem/create_beams",
                           "ICEDEM " ICEDEM_VERSION " Delaunay beams with the C rule (Eq. 7)");

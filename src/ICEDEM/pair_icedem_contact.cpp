@@ -19,6 +19,7 @@
 #include "error.h"
 #include "fix.h"
 #include "fix_icedem_contact_history.h"
+#include "icedem_names.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -32,7 +33,7 @@
 using namespace LAMMPS_NS;
 using ICEDEM::Vec2;
 
-static const char HISTORY_ID[] = "ICEDEM_CONTACT_HISTORY";
+static const char *const HISTORY_ID = ICEDEM::CONTACT_HISTORY_ID;
 
 /* ---------------------------------------------------------------------- */
 
