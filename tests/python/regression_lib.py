@@ -26,7 +26,6 @@ by the contact style, the others touch.
 All numbers are written with %.17g, which reads back to the same double.
 """
 
-import re
 from pathlib import Path
 
 import numpy as np
@@ -94,7 +93,8 @@ def make_system(kind, seed=SEED):
     lines = ["ICEDEM regression system", "", f"{n} atoms", f"{len(bonds)} bonds",
              "1 atom types", "1 bond types", "4 extra bond per atom",
              "8 extra special per atom", "",
-             f"{float(box[0])!r} {float(box[1])!r} xlo xhi", f"{float(box[2])!r} {float(box[3])!r} ylo yhi",
+             f"{float(box[0])!r} {float(box[1])!r} xlo xhi",
+             f"{float(box[2])!r} {float(box[3])!r} ylo yhi",
              "-0.5 0.5 zlo zhi", "", "Atoms # bpm/sphere", ""]
     for k in range(n):
         lines.append(f"{k + 1} 1 1 {float(2 * radius[k])!r} 1.0 "

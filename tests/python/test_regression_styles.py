@@ -67,11 +67,25 @@ def runs(refs, tmp_path_factory):
     return get
 
 
+_VERSION = []
+
+
+def _lammps_version():
+    if not _VERSION:
+        lmp = lammps()
+        _VERSION.append(int(lmp.version()))
+        lmp.close()
+    return _VERSION[0]
+
+
 def _check(ref, got, sections, rtol):
     msgs = []
     for s in sections:
         msgs += R.compare(ref[s], _block(got[s]), ref[s + "_columns"].split(), rtol=rtol,
                           label=s)
+    if msgs and ref["lammps_version"] != _lammps_version():
+        msgs.append(f"(reference made with LAMMPS {ref['lammps_version']}, this is "
+                    f"{_lammps_version()})")
     assert not msgs, "\n".join(msgs)
 
 
@@ -233,6 +247,19 @@ def test_extract_pair(refs, tmp_path):
 
 # ---------------------------------------------------------------------------
 # the comparison itself
+
+def test_changed_coefficient_fails(refs, tmp_path):
+    """End to end: the same deck with kb changed by 1e-10 relative does not
+    pass the init comparison (not even at 1e-13)."""
+    r = refs["beam-damped"]
+    styles = r["styles"].replace(" 10.0 ", " 10.000000001 ")
+    assert styles != r["styles"]
+    got = R.run_variant(r["kind"], styles, r["data_file"], r["deform"], tmp_path,
+                        restart=False, nsteps=1, local=False)
+    for rtol in (0.0, 1e-13):
+        msgs = R.compare(r["init_atoms"], _block(got["init_atoms"]),
+                         r["init_atoms_columns"].split(), rtol=rtol)
+        assert any("column tqz" in m for m in msgs), rtol
 
 @pytest.mark.parametrize("section", ["init_atoms", "run_local", "init_global"])
 def test_compare_detects_perturbation(refs, section):
