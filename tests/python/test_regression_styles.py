@@ -102,6 +102,16 @@ def test_reference_files_complete(refs):
         assert refs[name]["local"] == (name not in R.LOCAL_OFF)
 
 
+def test_generator_reproduces_the_system(refs):
+    """make_system() still gives the stored system, so that making the data again
+    (--force) changes the numbers only if the plugin changed them.  (The tests
+    run the stored system; this fails if numpy's random stream or the lattice
+    generator changed.)"""
+    for name in NAMES:
+        data, deform = R.make_system(refs[name]["kind"])
+        assert data == refs[name]["data_file"] and deform == refs[name]["deform"], name
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_init(refs, runs, name):
     _check(refs[name], runs(name), ["init_global", "init_atoms"], RTOL_1)
