@@ -343,6 +343,6 @@ def compare(ref, got, cols, rtol=0.0, label=""):
         if len(bad):
             k = bad[np.argmax(err[bad])]
             msgs.append(f"{label}: column {name}, {len(bad)} values differ; worst row {k}: "
-                        f"{g[k]!r} vs reference {r[k]!r} (rel. to column max "
+                        f"{float(g[k])!r} vs reference {float(r[k])!r} (rel. to column max "
                         f"{err[k] / scale:.3g}, rtol {rtol:g})")
     return msgs
