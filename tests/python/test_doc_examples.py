@@ -168,7 +168,7 @@ def test_blocks_found():
     pages = {b.page for b in LAMMPS_BLOCKS}
     commands = [p.name for p in DOC.glob("*.md")
                 if re.match(r"# .*icedem/.* command", p.read_text().splitlines()[0])]
-    assert len(commands) >= 12
+    assert len(commands) >= 11    # one page per style (icedem/write_beams, read_beams are gone)
     assert set(commands) <= pages, set(commands) - pages    # every command page has examples
     assert len(LAMMPS_BLOCKS) >= 14
 
