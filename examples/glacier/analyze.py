@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Figures and numbers of the glacier scene (in.glacier).
 
-Reads dump.glacier (id type x y radius vx vy c_frag c_nb every `every`
+Reads dump.glacier (id type x y z radius vx vy c_frag c_nb every `every`
 steps) and breaks.glacier (break events, compute icedem/breaks), and writes
 into output/ (git-ignored; --prefix output/glacier; the committed figures of
 the reference run are in reference/, a name this script does not write):

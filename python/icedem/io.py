@@ -16,7 +16,11 @@
   in float32; use ``read_dump`` when full precision matters.  The number of
   atoms must not change between frames (an MDAnalysis restriction).
   The static radius of frame 0 is also set as the topology attribute
-  ``u.atoms.radii``.
+  ``u.atoms.radii``.  Positions are the dump's own coordinates in both
+  cases (MDAnalysis' reader moves the box origin to 0; a transformation
+  adds the box lower bounds back), so plain ``MDAnalysis.Universe(path,
+  format="LAMMPSDUMP")`` positions equal ``universe(path)`` positions minus
+  the box lower bounds.
 * ``read_dump_local``: LAMMPS ``dump local`` files (one table per frame).
 * ``read_break_events``: the break-event table written by
   ``compute icedem/breaks`` through ``dump local`` (columns
@@ -204,11 +208,51 @@ def universe(path, radius_column="radius"):
         warnings.simplefilter("ignore")  # "Guessed all Masses to 1.0" etc.
         if "z" in names:
             u = mda.Universe(path, format="LAMMPSDUMP", additional_columns=extra, dt=1.0)
+            # MDAnalysis moves the box origin to 0 (positions - lo); put the
+            # dump's own coordinates back, as in the memory reader below
+            u.trajectory.add_transformations(_BoxOrigin(_box_origins(path)))
         else:
             u = _memory_universe(path, extra)
     if radius_column in names:
         u.add_TopologyAttr("radii", first.data[radius_column].astype(float))
     return u
+
+
+def _box_origins(path):
+    """Per frame, the box origin (xlo, ylo, zlo) that MDAnalysis' LAMMPSDUMP
+    reader subtracts from the positions (for a triclinic box, the lower
+    bounds less the tilts, as that reader computes them)."""
+    out = []
+    with open(path) as f:
+        for line in f:
+            if not line.startswith("ITEM: NUMBER OF ATOMS"):
+                continue
+            n = int(f.readline())
+            hdr = f.readline()
+            b = [[float(v) for v in f.readline().split()] for _ in range(3)]
+            if len(hdr.split()) == 9:          # ITEM: BOX BOUNDS xy xz yz ...
+                xy, xz, yz = b[0][2], b[1][2], b[2][2]
+                lo = (b[0][0] - min(0.0, xy, xz, xy + xz), b[1][0] - min(0.0, yz), b[2][0])
+            else:
+                lo = (b[0][0], b[1][0], b[2][0])
+            out.append(lo)
+            f.readline()                       # ITEM: ATOMS ...
+            for _ in range(n):
+                f.readline()
+    return np.array(out, dtype=np.float64).reshape(-1, 3)
+
+
+class _BoxOrigin:
+    """MDAnalysis transformation: add the frame's box origin back to the
+    positions (undoes the shift of the LAMMPSDUMP reader)."""
+
+    def __init__(self, origins):
+        self._origins = origins
+        self.parallelizable = True
+
+    def __call__(self, ts):
+        ts.positions += self._origins[ts.frame].astype(ts.positions.dtype)
+        return ts
 
 
 def _memory_universe(path, extra):
