@@ -24,13 +24,20 @@ replacement and refitting).  Åström et al., PRL 92 (2004) 245506:
   as a two-part mixture, bootstrap errors.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import optimize, sparse, special
 from scipy.sparse import csgraph
 
 from .lattice import index_pairs
+
+if TYPE_CHECKING:
+    from .io import DumpFrame
 
 __all__ = ["fragment_labels", "fragment_sizes", "sizes_from_labels",
            "log_binned_distribution", "fit_power_law", "PowerLawFit",
@@ -39,8 +46,26 @@ __all__ = ["fragment_labels", "fragment_sizes", "sizes_from_labels",
            "FragmentAnalysis"]
 
 
-def fragment_labels(n_atoms, beams, ids=None):
-    """Connected components of the beam graph: (n_fragments, labels (N,))."""
+def fragment_labels(n_atoms: int, beams: ArrayLike, ids: ArrayLike | None = None
+                    ) -> tuple[int, np.ndarray]:
+    """Connected components of the beam graph.
+
+    Parameters
+    ----------
+    n_atoms : int
+        Number of atoms.
+    beams : array_like
+        (M, 2) beams as atom IDs (with ``ids``) or 0-based indices.
+    ids : array_like, optional
+        Atom IDs, in the order of the atoms.
+
+    Returns
+    -------
+    n_fragments : int
+        Number of components (a disc without beams is one).
+    labels : numpy.ndarray
+        (n_atoms,) component label of each atom.
+    """
     idx = index_pairs(beams, ids)
     if len(idx) and idx.max() >= n_atoms:
         raise ValueError(f"beam index {int(idx.max())} >= number of atoms {n_atoms}")
@@ -49,13 +74,28 @@ def fragment_labels(n_atoms, beams, ids=None):
     return csgraph.connected_components(g, directed=False)
 
 
-def sizes_from_labels(labels, weights=None, zero_is_single=True):
-    """Fragment sizes (sorted, largest first) from per-atom fragment labels
-    (for example the ``c_frag`` column of compute fragment/atom).
+def sizes_from_labels(labels: ArrayLike, weights: ArrayLike | None = None,
+                      zero_is_single: bool = True) -> np.ndarray:
+    """Fragment sizes (largest first) from per-atom fragment labels.
 
-    LAMMPS' compute fragment/atom gives label 0 to every atom without bonds;
-    with ``zero_is_single`` (the default) each such atom is its own fragment
-    of size 1 instead of all of them forming one fragment."""
+    For example the ``c_frag`` column of compute fragment/atom, which gives
+    label 0 to every atom without bonds.
+
+    Parameters
+    ----------
+    labels : array_like
+        Per-atom fragment labels.
+    weights : array_like, optional
+        Per-atom weights (area, mass) summed per fragment; default counts.
+    zero_is_single : bool, optional
+        Each atom labelled 0 is its own fragment of size 1 (default) instead
+        of all of them forming one fragment.
+
+    Returns
+    -------
+    numpy.ndarray
+        Sizes, largest first (int64 counts, or float sums of weights).
+    """
     labels = np.asarray(labels).astype(np.int64).ravel()
     if zero_is_single and np.any(labels == 0):
         labels = labels.copy()
@@ -69,20 +109,60 @@ def sizes_from_labels(labels, weights=None, zero_is_single=True):
     return np.sort(sizes)[::-1]
 
 
-def fragment_sizes(n_atoms, beams, ids=None, weights=None):
-    """Fragment sizes (largest first) from a beam list (connected components;
-    a disc without beams is a fragment of size 1)."""
+def fragment_sizes(n_atoms: int, beams: ArrayLike, ids: ArrayLike | None = None,
+                   weights: ArrayLike | None = None) -> np.ndarray:
+    """Fragment sizes (largest first) of the connected components of a beam list.
+
+    A disc without beams is a fragment of size 1.
+
+    Parameters
+    ----------
+    n_atoms : int
+        Number of atoms.
+    beams : array_like
+        (M, 2) beams as atom IDs (with ``ids``) or 0-based indices.
+    ids : array_like, optional
+        Atom IDs, in the order of the atoms.
+    weights : array_like, optional
+        Per-atom weights summed per fragment; default counts.
+
+    Returns
+    -------
+    numpy.ndarray
+        Sizes, largest first.
+    """
     _, labels = fragment_labels(n_atoms, beams, ids)
     return sizes_from_labels(labels, weights, zero_is_single=False)   # 0 is a component here
 
 
-def log_binned_distribution(sizes, bins_per_decade=5, s_min=None, discrete=True):
+def log_binned_distribution(sizes: ArrayLike, bins_per_decade: int = 5,
+                            s_min: float | None = None, discrete: bool = True
+                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Logarithmically binned size distribution n(s).
 
-    Returns (centres, density, counts, edges): centres are geometric bin
-    centres, density = counts / (N * width) is a normalised probability
-    density, where for discrete sizes the width is the number of integers
-    in the bin (so the density estimates P(s) per integer size)."""
+    Parameters
+    ----------
+    sizes : array_like
+        Positive fragment sizes.
+    bins_per_decade : int, optional
+        Bins per factor 10 of size.
+    s_min : float, optional
+        Sizes below it are left out.
+    discrete : bool, optional
+        Integer sizes: bin edges on integers, width = integers in a bin.
+
+    Returns
+    -------
+    centres : numpy.ndarray
+        Geometric bin centres.
+    density : numpy.ndarray
+        counts / (N * width), a normalised probability density (per integer
+        size for discrete sizes).
+    counts : numpy.ndarray
+        Sizes per bin.
+    edges : numpy.ndarray
+        Bin edges.
+    """
     s = np.asarray(sizes, float)
     if s_min is not None:
         s = s[s >= s_min]
@@ -106,6 +186,27 @@ def log_binned_distribution(sizes, bins_per_decade=5, s_min=None, discrete=True)
 
 @dataclass
 class PowerLawFit:
+    """Result of ``fit_power_law``: p(s) ∝ s^-tau on s >= s_min.
+
+    Attributes
+    ----------
+    tau : float
+        Maximum-likelihood exponent.
+    tau_err : float
+        Bootstrap standard error (nan if n_boot = 0).
+    s_min : float
+        Lower end of the fitted tail.
+    n_tail : int
+        Sizes >= s_min.
+    n_total : int
+        All sizes.
+    discrete : bool
+        Whether the discrete (Hurwitz zeta) likelihood was used.
+    ks : float
+        Kolmogorov-Smirnov distance of the fit on the tail.
+    loglik : float
+        Log-likelihood of the tail.
+    """
     tau: float
     tau_err: float  # bootstrap standard error (nan if n_boot = 0)
     s_min: float
@@ -150,14 +251,37 @@ def _ks(s, tau, s_min, discrete):
     return float(np.max(np.abs(emp - model)))
 
 
-def fit_power_law(sizes, s_min=None, discrete=None, n_boot=200, seed=0, max_candidates=40,
-                  min_tail=20):
-    """Maximum-likelihood power-law exponent tau of sizes >= s_min.
+def fit_power_law(sizes: ArrayLike, s_min: float | None = None, discrete: bool | None = None,
+                  n_boot: int = 200, seed: int = 0, max_candidates: int = 40,
+                  min_tail: int = 20) -> PowerLawFit:
+    """Maximum-likelihood power-law exponent tau of the sizes >= s_min.
 
-    s_min=None: chosen among the distinct sizes (at most max_candidates,
-    log-spaced, keeping at least min_tail points) by minimising the KS
-    distance.  discrete=None: discrete if all sizes are integers.
-    n_boot bootstrap resamples of the tail give tau_err (standard deviation).
+    Clauset, Shalizi & Newman (2009): closed form for continuous sizes,
+    the Hurwitz-zeta likelihood maximised numerically for discrete sizes.
+
+    Parameters
+    ----------
+    sizes : array_like
+        Positive sizes.
+    s_min : float, optional
+        Lower end of the tail; None: chosen among the distinct sizes (at
+        most ``max_candidates``, log-spaced, keeping at least ``min_tail``
+        points) by minimising the KS distance.
+    discrete : bool, optional
+        None: discrete if all sizes are integers.
+    n_boot : int, optional
+        Bootstrap resamples of the tail for ``tau_err`` (standard deviation).
+    seed : int, optional
+        Seed of the bootstrap.
+    max_candidates : int, optional
+        Most s_min candidates tried.
+    min_tail : int, optional
+        Fewest sizes kept above a candidate s_min.
+
+    Returns
+    -------
+    PowerLawFit
+        The fit.
     """
     s_all = np.asarray(sizes, float)
     if len(s_all) == 0 or np.any(s_all <= 0):
@@ -200,6 +324,33 @@ def fit_power_law(sizes, s_min=None, discrete=None, n_boot=200, seed=0, max_cand
 
 @dataclass
 class CutoffFit:
+    """Result of ``fit_power_law_cutoff``: p(s) ∝ s^-tau exp(-s/s_c) on s >= s_min.
+
+    Attributes
+    ----------
+    tau : float
+        Exponent.
+    s_c : float
+        Cut-off size.
+    s_min : float
+        Lower end of the fitted sizes.
+    n_tail : int
+        Sizes >= s_min.
+    discrete : bool
+        Discrete (sum over integers) or continuous normalisation.
+    loglik : float
+        Log-likelihood.
+    tau_err : float
+        Bootstrap standard deviation of tau (nan without bootstrap).
+    ln_s_c_err : float
+        Bootstrap standard deviation of ln s_c.
+    ks : float
+        KS distance of the fit on sizes >= s_min.
+    n_total : int
+        All sizes.
+    ks_by_s_min : dict or None
+        {candidate s_min: KS distance} when s_min was chosen.
+    """
     tau: float
     s_c: float
     s_min: float
@@ -210,7 +361,7 @@ class CutoffFit:
     ln_s_c_err: float = float("nan")  # bootstrap standard deviation of ln s_c
     ks: float = float("nan")          # KS distance of the fit on sizes >= s_min
     n_total: int = 0
-    ks_by_s_min: dict = None          # {candidate s_min: KS distance} when s_min was chosen
+    ks_by_s_min: dict | None = None   # {candidate s_min: KS distance} when s_min was chosen
 
     @property
     def s_c_factor(self):
@@ -286,19 +437,43 @@ def _cutoff_ks(s, tau, sc, s_min, discrete):
     return float(max(np.max(np.abs(emp_hi - model)), np.max(np.abs(emp_lo - model))))
 
 
-def fit_power_law_cutoff(sizes, s_min=1.0, discrete=None, tau0=1.5, n_boot=0, seed=0,
-                         s_min_candidates=None, min_tail=30):
-    """Maximum likelihood for the Åström et al. (2004) form
-    p(s) ∝ s^-tau exp(-s/s_c) on s >= s_min, normalised over s >= s_min (a
-    sum over integers for discrete sizes, an integral for continuous ones).
+def fit_power_law_cutoff(sizes: ArrayLike, s_min: float | None = 1.0,
+                         discrete: bool | None = None, tau0: float = 1.5, n_boot: int = 0,
+                         seed: int = 0, s_min_candidates: Sequence[float] | None = None,
+                         min_tail: int = 30) -> CutoffFit:
+    """Maximum likelihood for the Åström et al. (2004) form p(s) ∝ s^-tau exp(-s/s_c).
 
-    s_min=None: chosen among ``s_min_candidates`` (default: the integers 1..10
-    for discrete sizes, the distinct sizes below 10 min(sizes) otherwise),
-    keeping at least ``min_tail`` sizes, by minimising the KS distance of the
-    fit (Clauset et al. 2009 applied to the cut-off form).
-    n_boot > 0: tau_err and ln_s_c_err are bootstrap standard deviations
-    (the sizes >= s_min resampled with replacement and refitted, s_min held
-    at its value).  Returns CutoffFit."""
+    Normalised over s >= s_min (a sum over integers for discrete sizes, an
+    integral for continuous ones).
+
+    Parameters
+    ----------
+    sizes : array_like
+        Positive sizes.
+    s_min : float or None, optional
+        Lower end; None: chosen among ``s_min_candidates`` (default: the
+        integers 1..10 for discrete sizes, the distinct sizes below 10
+        min(sizes) otherwise), keeping at least ``min_tail`` sizes, by
+        minimising the KS distance of the fit.
+    discrete : bool, optional
+        None: discrete if all sizes are integers.
+    tau0 : float, optional
+        Starting value of tau.
+    n_boot : int, optional
+        > 0: bootstrap standard deviations ``tau_err`` and ``ln_s_c_err``
+        (sizes >= s_min resampled with replacement, s_min held).
+    seed : int, optional
+        Seed of the bootstrap.
+    s_min_candidates : sequence of float, optional
+        Candidates of s_min when it is chosen.
+    min_tail : int, optional
+        Fewest sizes kept above a candidate.
+
+    Returns
+    -------
+    CutoffFit
+        The fit.
+    """
     s_all = np.asarray(sizes, float)
     if len(s_all) == 0 or np.any(s_all <= 0):
         raise ValueError("fit_power_law_cutoff: need positive sizes")
@@ -404,16 +579,38 @@ def _two_mle(u, cnt, s_min, discrete, x0):
         float(-best.fun)
 
 
-def fit_two_component(sizes, s_min=1.0, discrete=None, n_boot=0, seed=0, tau0=1.5):
-    """Maximum likelihood for Åström et al.'s (2004) two-component form
+def fit_two_component(sizes: ArrayLike, s_min: float = 1.0, discrete: bool | None = None,
+                      n_boot: int = 0, seed: int = 0, tau0: float = 1.5) -> TwoComponentFit:
+    """Maximum likelihood for Åström et al.'s (2004) two-component size distribution.
+
     n(s) = A s^-tau exp(-s/s0) + B exp(-s/s1), s >= s_min: a power law with
     a cut-off (crack branching and merging, small fragments) plus an
     exponential (Poisson process, large fragments), written as the mixture
     p(s) = w s^-tau e^{-s/s0}/Z1 + (1 - w) e^{-s/s1}/Z2, each part normalised
     over s >= s_min (s0 and s1 are not ordered by the fit; s0 may run to
-    very large values when the power law needs no cut-off of its own).  n_boot > 0: bootstrap standard
-    deviations (sizes >= s_min resampled, s_min held).  Returns
-    TwoComponentFit."""
+    very large values when the power law needs no cut-off of its own).
+
+    Parameters
+    ----------
+    sizes : array_like
+        Positive sizes.
+    s_min : float, optional
+        Lower end of the fitted sizes.
+    discrete : bool, optional
+        None: discrete if all sizes are integers.
+    n_boot : int, optional
+        > 0: bootstrap standard deviations (sizes >= s_min resampled,
+        s_min held).
+    seed : int, optional
+        Seed of the bootstrap.
+    tau0 : float, optional
+        Starting value of tau.
+
+    Returns
+    -------
+    TwoComponentFit
+        The fit.
+    """
     s_all = np.asarray(sizes, float)
     if len(s_all) == 0 or np.any(s_all <= 0):
         raise ValueError("fit_two_component: need positive sizes")
@@ -468,9 +665,27 @@ def _model_ks(s, pmf, s_min, discrete):
                      np.max(np.abs(np.arange(0, n) / n - model))))
 
 
-def event_series(events, bin_steps, field="step", start=None, stop=None):
-    """Counts of events per step bin (e.g. break events of
-    ``io.read_break_events``).  Returns (edges, counts, cumulative)."""
+def event_series(events: np.ndarray | ArrayLike, bin_steps: int, field: str = "step",
+                 start: int | None = None, stop: int | None = None
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Counts of events per step bin, e.g. the break events of ``io.read_break_events``.
+
+    Parameters
+    ----------
+    events : numpy.ndarray or array_like
+        Structured array (its ``field`` is used) or the event steps.
+    bin_steps : int
+        Width of a bin in steps.
+    field : str, optional
+        Field of a structured array holding the step.
+    start, stop : int, optional
+        Range of the bins; default the events' range.
+
+    Returns
+    -------
+    edges, counts, cumulative : numpy.ndarray
+        Bin edges, events per bin and their running sum.
+    """
     st = np.asarray(events[field] if getattr(events, "dtype", None) is not None and
                     events.dtype.names else events)
     lo = st.min() if start is None else start
@@ -482,13 +697,28 @@ def event_series(events, bin_steps, field="step", start=None, stop=None):
     return edges, counts, np.cumsum(counts)
 
 
-def calving_series(frames, column="c_frag", weights=None, min_size=1):
+def calving_series(frames: Iterable[DumpFrame], column: str = "c_frag",
+                   weights: str | None = None, min_size: float = 1) -> np.ndarray:
     """Calving time series from dump frames with a fragment-ID column.
 
-    For each frame: (step, number of fragments, largest fragment size,
-    calved size = total - largest, number of fragments >= min_size other
-    than the largest).  ``weights``: per-atom column name (e.g. a mass or
-    area column) to measure sizes by."""
+    Parameters
+    ----------
+    frames : iterable of icedem.io.DumpFrame
+        The frames (from ``io.read_dump`` / ``io.iter_dump``).
+    column : str, optional
+        Per-atom fragment-ID column.
+    weights : str, optional
+        Per-atom column (mass, area) to measure sizes by; default counts.
+    min_size : float, optional
+        Smallest fragment counted in ``n_calved``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Structured array, one row per frame: ``step``, ``n_fragments``,
+        ``largest``, ``calved`` (total - largest), ``n_calved`` (fragments
+        >= min_size other than the largest).
+    """
     out = []
     for fr in frames:
         lab = fr.column(column)
@@ -500,22 +730,38 @@ def calving_series(frames, column="c_frag", weights=None, min_size=1):
                                 ("n_calved", np.int64)])
 
 
-def calving_events(frames, column="c_frag", weights=None, first_only=True):
-    """Pieces detached from the main body, each counted once, at the frame
-    it leaves the body.
+def calving_events(frames: Iterable[DumpFrame], column: str = "c_frag",
+                   weights: str | None = None, first_only: bool = True) -> np.ndarray:
+    """Pieces detached from the main body, each counted once, at the frame it leaves.
 
-    frames: dump frames (``io.DumpFrame``, same atoms in every frame) with a
-    fragment-ID column (label 0 = a disc without beams, a piece of its own).
     The body of a frame is its largest fragment.  A calving event at frame k
     is a fragment of frame k holding discs that were in the body at frame
     k - 1 and are not now; its size is the number of those discs (or the sum
-    of their ``weights`` column, e.g. an area).  With ``first_only`` (the
-    default) a disc counts only the first time it leaves the body: a piece
-    re-joined to the body (beams re-created by creep) and detached again is
-    not a new iceberg; discs outside the body in the first frame never
-    count.  Returns a structured array (step, key, size, weight, fragment),
-    ``fragment`` being the whole fragment's disc count at that frame (it
-    may hold discs detached before)."""
+    of their ``weights`` column, e.g. an area).
+
+    Parameters
+    ----------
+    frames : iterable of icedem.io.DumpFrame
+        Dump frames (same atoms in every frame) with a fragment-ID column
+        (label 0 = a disc without beams, a piece of its own).
+    column : str, optional
+        The fragment-ID column.
+    weights : str, optional
+        Per-atom column summed as the event's ``weight``.
+    first_only : bool, optional
+        A disc counts only the first time it leaves the body (default): a
+        piece re-joined to the body (beams re-created by creep) and detached
+        again is not a new iceberg; discs outside the body in the first
+        frame never count.
+
+    Returns
+    -------
+    numpy.ndarray
+        Structured array (step, key, size, weight, fragment): ``key`` the
+        label (-1 - id for a disc without beams), ``fragment`` the whole
+        fragment's disc count at that frame (it may hold discs detached
+        before).
+    """
     out = []
     prev_body = ever = ids0 = None
     for fr in frames:

@@ -33,12 +33,18 @@ Missing files raise ``FileNotFoundError``; missing columns raise
 the columns present.
 """
 
+from __future__ import annotations
+
 import functools
 import os
 import warnings
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Iterator, Sequence
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import MDAnalysis as mda
 
 __all__ = ["ColumnError", "DumpFrame", "iter_dump", "read_dump", "read_thermo", "universe",
            "read_dump_local", "read_break_events", "read_beams",
@@ -155,8 +161,21 @@ def _iter_tables(path, entries_word):
             yield step, box, names, vals.reshape(n, len(names))
 
 
-def iter_dump(path):
-    """Yield the frames (``DumpFrame``) of a dump custom file, rows sorted by ID."""
+def iter_dump(path: str | os.PathLike) -> Iterator[DumpFrame]:
+    """Iterate over the frames of a LAMMPS text ``dump custom`` file.
+
+    Columns are found by name (any order); rows are sorted by atom ID.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The dump file.
+
+    Yields
+    ------
+    DumpFrame
+        One frame: ``step``, ``box``, ``columns``, ``data[name]`` (float64).
+    """
     for step, box, names, rows in _iter_tables(path, "ATOMS"):
         if "id" in names and len(rows):
             rows = rows[np.argsort(rows[:, names.index("id")], kind="stable")]
@@ -164,8 +183,27 @@ def iter_dump(path):
         yield DumpFrame(step, box, list(names), data, os.fspath(path))
 
 
-def read_dump(path, frame=None):
-    """All frames (list of DumpFrame), or one frame (index, -1 = last)."""
+def read_dump(path: str | os.PathLike, frame: int | None = None
+              ) -> list[DumpFrame] | DumpFrame:
+    """Read all frames, or one frame, of a LAMMPS text ``dump custom`` file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The dump file.
+    frame : int, optional
+        Index of the one frame to return (-1 = the last); default all.
+
+    Returns
+    -------
+    list of DumpFrame or DumpFrame
+        All frames, or the frame asked for.
+
+    Raises
+    ------
+    FileNotFoundError, ValueError, IndexError
+        Missing file, a file without frames, a frame out of range.
+    """
     frames = list(iter_dump(path))
     if not frames:
         raise ValueError(f"{path}: no frames in dump")
@@ -177,14 +215,27 @@ def read_dump(path, frame=None):
         raise IndexError(f"{path}: frame {frame} out of range ({len(frames)} frames)") from None
 
 
-def universe(path, radius_column="radius"):
+def universe(path: str | os.PathLike, radius_column: str = "radius") -> "mda.Universe":
     """An MDAnalysis Universe of a dump custom file with all per-atom columns.
 
     Per frame, ``u.trajectory.ts.data[name]`` holds every column that
     MDAnalysis does not map to positions/velocities/forces, in atom-ID order
     (``radius``, ``c_frag``, ``f_nve`` (phi), ``vx``/``vy`` of a 2D dump ...),
-    plus ``ts.data['step']``.  ``u.atoms.radii`` is the radius of frame 0.
-    Time is counted in steps (dt = 1: ``ts.time`` equals the step).
+    plus ``ts.data['step']``.  Time is counted in steps (dt = 1:
+    ``ts.time`` equals the step).  Positions are the dump's coordinates.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The dump file (``id``, ``x``, ``y`` required; ``z`` optional).
+    radius_column : str, optional
+        Column set as the topology attribute ``u.atoms.radii`` (its values in
+        frame 0), when present.
+
+    Returns
+    -------
+    MDAnalysis.Universe
+        The universe; ``u.atoms`` in atom-ID order.
     """
     import MDAnalysis as mda
 
@@ -304,8 +355,19 @@ def _data_memory_reader():
     return DataMemoryReader
 
 
-def read_dump_local(path):
-    """Frames of a dump local file: list of (step, names, rows (n, ncol) float)."""
+def read_dump_local(path: str | os.PathLike) -> list[tuple[int, list[str], np.ndarray]]:
+    """Read the frames of a LAMMPS ``dump local`` file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The dump local file.
+
+    Returns
+    -------
+    list of (int, list of str, numpy.ndarray)
+        Per frame: the step, the column headers and the (n, ncol) float rows.
+    """
     return [(s, names, rows) for s, _box, names, rows in _iter_tables(path, "ENTRIES")]
 
 
@@ -334,13 +396,24 @@ def _rename(header, names, path, what):
     return names
 
 
-def read_break_events(path, names=BREAK_EVENT_COLUMNS):
-    """Break events (compute icedem/breaks via dump local) as one structured
-    array over all frames, fields ``step id1 id2 x y energy mode timestep``
-    (``timestep``: the dump frame the event was written in).
+def read_break_events(path: str | os.PathLike,
+                      names: Sequence[str] | None = BREAK_EVENT_COLUMNS) -> np.ndarray:
+    """Break events of compute icedem/breaks (written by dump local).
 
-    The dump's column headers (``c_brk[1]`` ...) are replaced by ``names``
-    position by position; ``names=None`` keeps the headers.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The dump local file.
+    names : sequence of str or None, optional
+        Names replacing the dump's column headers (``c_brk[1]`` ...) position
+        by position (default ``step id1 id2 x y energy mode``); None keeps
+        the headers.
+
+    Returns
+    -------
+    numpy.ndarray
+        One structured array over all frames, fields ``names`` plus
+        ``timestep`` (the dump frame the event was written in).
     """
     parts = []
     for step, header, rows in read_dump_local(path):
@@ -351,15 +424,29 @@ def read_break_events(path, names=BREAK_EVENT_COLUMNS):
     return np.concatenate(parts)
 
 
-def read_beams(path, frame=-1, names=None):
+def read_beams(path: str | os.PathLike, frame: int = -1,
+               names: Sequence[str] | None = None) -> np.ndarray:
     """Beams of one frame of a dump local as a structured array.
 
-    names=None: if the headers contain ``batom1 batom2`` (or ``atom1 atom2``)
-    they are used; otherwise the first two columns are taken as the two
-    atom IDs (``atom1``, ``atom2``) and, when there are exactly 8 columns, the
-    rest are named ``engpot force l0 strain theta1 theta2`` (bond/local
-    engpot force b1 b2 b3 b4 of icedem/beam); other columns keep their
-    headers.  Fields ``atom1``/``atom2`` are always present.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The dump local file.
+    frame : int, optional
+        Frame index (default -1, the last).
+    names : sequence of str, optional
+        Field names, one per column.  None: if the headers contain
+        ``batom1 batom2`` (or ``atom1 atom2``) they are used; otherwise the
+        first two columns are taken as the two atom IDs (``atom1``,
+        ``atom2``) and, when there are exactly 8 columns, the rest are named
+        ``engpot force l0 strain theta1 theta2`` (bond/local engpot force b1
+        b2 b3 b4 of icedem/beam); other columns keep their headers.
+
+    Returns
+    -------
+    numpy.ndarray
+        Structured array with fields ``atom1``, ``atom2``, the other columns
+        and ``timestep``.
     """
     frames = read_dump_local(path)
     if not frames:
@@ -388,11 +475,22 @@ def read_beams(path, frame=-1, names=None):
     return _structured(cols, rows, step)
 
 
-def read_thermo(text):
-    """Thermo blocks of a LAMMPS screen output or log (the text, not a path):
-    a list of (column names, 2D float array), one per run.  A block starts at
-    a line beginning with ``Step`` and ends at the first line that is not a
-    row of as many numbers."""
+def read_thermo(text: str) -> list[tuple[list[str], np.ndarray]]:
+    """Thermo blocks of a LAMMPS screen output or log.
+
+    A block starts at a line beginning with ``Step`` and ends at the first
+    line that is not a row of as many numbers.
+
+    Parameters
+    ----------
+    text : str
+        The output or log text (not a path).
+
+    Returns
+    -------
+    list of (list of str, numpy.ndarray)
+        Per run: the column names and the (rows, columns) float array.
+    """
     blocks = []
     lines = text.splitlines()
     k = 0

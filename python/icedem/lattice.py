@@ -4,9 +4,12 @@ Beams are given as an (M, 2) integer array of atom IDs (or 0-based indices
 with ``ids=None``).  All functions are 2D.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .moduli import c_C
 
@@ -32,28 +35,77 @@ def index_pairs(beams, ids=None):
     return idx
 
 
-def coordination(n_atoms, beams, ids=None):
+def coordination(n_atoms: int, beams: ArrayLike, ids: ArrayLike | None = None
+                 ) -> tuple[np.ndarray, float, np.ndarray]:
     """Per-atom number of beams z_i, its mean and histogram.
 
-    Returns (z, mean, hist) with hist[k] = number of atoms with k beams."""
+    Parameters
+    ----------
+    n_atoms : int
+        Number of atoms.
+    beams : array_like
+        (M, 2) beams as atom IDs (with ``ids``) or 0-based indices.
+    ids : array_like, optional
+        Atom IDs in the order of the result.
+
+    Returns
+    -------
+    z : numpy.ndarray
+        (n_atoms,) beams per atom.
+    mean : float
+        Mean coordination.
+    hist : numpy.ndarray
+        hist[k] = number of atoms with k beams.
+    """
     idx = index_pairs(beams, ids)
     z = np.bincount(idx.ravel(), minlength=n_atoms)[:n_atoms]
     mean = float(z.mean()) if n_atoms else 0.0
     return z, mean, np.bincount(z)
 
 
-def packing_fraction(radius, area):
-    """Sum of disc areas pi r^2 over the region area."""
+def packing_fraction(radius: ArrayLike, area: float) -> float:
+    """Packing fraction: the sum of disc areas pi r^2 over the region area.
+
+    Parameters
+    ----------
+    radius : array_like
+        Disc radii.
+    area : float
+        Region area (> 0).
+
+    Returns
+    -------
+    float
+        The packing fraction.
+    """
     if area <= 0:
         raise ValueError("packing_fraction: area must be > 0")
     r = np.asarray(radius, float)
     return float(np.pi * np.sum(r * r) / area)
 
 
-def lattice_stats(radius, beams, area, ids=None):
-    """Dictionary with n_atoms, n_beams, mean coordination (2 M / N), the
-    coordination histogram, rho_b = M / area, c_C = rho_b <r>^2 and the
-    packing fraction."""
+def lattice_stats(radius: ArrayLike, beams: ArrayLike, area: float,
+                  ids: ArrayLike | None = None) -> dict:
+    """Summary statistics of a beam lattice.
+
+    Parameters
+    ----------
+    radius : array_like
+        Disc radii (N,).
+    beams : array_like
+        (M, 2) beams as atom IDs (with ``ids``) or 0-based indices.
+    area : float
+        Region area.
+    ids : array_like, optional
+        Atom IDs in the order of ``radius``.
+
+    Returns
+    -------
+    dict
+        ``n_atoms``, ``n_beams``, ``z_mean`` (2 M / N), ``z_hist`` (the
+        coordination histogram), ``rho_b`` = M / area, ``c_C`` = rho_b <r>^2
+        and ``packing_fraction``.
+    """
     r = np.asarray(radius, float)
     b = np.asarray(beams).reshape(-1, 2)
     z, zmean, hist = coordination(len(r), b, ids)
@@ -81,21 +133,44 @@ class DelaunayBeams:
     ambiguous: np.ndarray
 
 
-def delaunay_beams(x, r, C, ids=None, tol=1e-9):
-    """Reference beam rule: Delaunay edges of the disc centres with
-    d <= C (r_i + r_j) (Eq. 7), using scipy.spatial.Delaunay (Qhull).
+def delaunay_beams(x: ArrayLike, r: ArrayLike, C: float, ids: ArrayLike | None = None,
+                   tol: float = 1e-9) -> DelaunayBeams:
+    """Reference beam rule: Delaunay edges of the disc centres with d <= C (r_i + r_j).
 
-    Degenerate cases.  For cocircular points (e.g. the four corners of a
-    square) the Delaunay triangulation is not unique; Qhull (options
-    ``Qbb Qc Qz Q12 Qt``, scipy's 2D default) returns one of the valid
-    triangulations, i.e. one of the two diagonals, depending on input order
-    and rounding.  Such edges are reported in ``ambiguous`` (both
-    diagonals), found with the in-circle determinant of each interior edge's
-    two triangles: ``|incircle| <= tol * s^4`` with s the edge length scale.
-    Collinear input (no 2D triangle) gives the chain of nearest neighbours
-    along the line: Qhull cannot triangulate it, so consecutive points of
-    the sorted line are used.  Duplicated points are an error.
+    Eq. 7, using scipy.spatial.Delaunay (Qhull).  Degenerate cases: for
+    cocircular points (e.g. the four corners of a square) the Delaunay
+    triangulation is not unique; Qhull (options ``Qbb Qc Qz Q12 Qt``,
+    scipy's 2D default) returns one of the valid triangulations, i.e. one of
+    the two diagonals, depending on input order and rounding.  Such edges
+    are reported in ``ambiguous`` (both diagonals), found with the in-circle
+    determinant of each interior edge's two triangles: ``|incircle| <= tol *
+    s^4`` with s the edge length scale.  Collinear input (no 2D triangle)
+    gives the chain of nearest neighbours along the line: Qhull cannot
+    triangulate it, so consecutive points of the sorted line are used.
     The comparison d <= C (r_i + r_j) is done in float64 without tolerance.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) disc centres (further columns are ignored).
+    r : array_like
+        (N,) disc radii.
+    C : float
+        Beam rule factor (>= 1).
+    ids : array_like, optional
+        Atom IDs; the result then holds IDs instead of 0-based indices.
+    tol : float, optional
+        Relative tolerance of the cocircularity test.
+
+    Returns
+    -------
+    DelaunayBeams
+        ``pairs`` (accepted), ``edges`` (all Delaunay edges), ``ambiguous``.
+
+    Raises
+    ------
+    ValueError
+        For C < 1 or duplicated disc centres.
     """
     from scipy.spatial import Delaunay, QhullError
 

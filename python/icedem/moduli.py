@@ -20,7 +20,10 @@ and is softer (doc/model.md section 7), so these numbers are a starting point
 for a calibration, not the measured moduli of a lattice.
 """
 
+from __future__ import annotations
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["moduli_from_beams", "beams_from_moduli", "rho_b", "rho_b_from_cC",
            "c_C", "p_wave_speed", "lame_from_young"]
@@ -29,9 +32,31 @@ NU_MAX = 1.0 / 3.0
 NU_MIN = -1.0
 
 
-def moduli_from_beams(ks, kb, rho_b):
-    """Eq. 8: (Y, nu, mu, lam) of a lattice with beam stiffnesses ks, kb and
-    rho_b beams per unit area.  Works element-wise on numpy arrays."""
+def moduli_from_beams(ks: ArrayLike, kb: ArrayLike, rho_b: ArrayLike
+                      ) -> tuple[float | np.ndarray, ...]:
+    """Eq. 8: the 2D moduli of a lattice of beams.
+
+    Works element-wise on numpy arrays.
+
+    Parameters
+    ----------
+    ks : float or array_like
+        Axial beam stiffness (> 0, an energy).
+    kb : float or array_like
+        Bending beam stiffness (>= 0, an energy).
+    rho_b : float or array_like
+        Beams per unit area (> 0).
+
+    Returns
+    -------
+    Y, nu, mu, lam : float or numpy.ndarray
+        2D Young's modulus, Poisson ratio and Lame constants.
+
+    Raises
+    ------
+    ValueError
+        For ks <= 0, kb < 0 or rho_b <= 0.
+    """
     ks = np.asarray(ks, float)
     kb = np.asarray(kb, float)
     rho_b = np.asarray(rho_b, float)
@@ -48,15 +73,32 @@ def moduli_from_beams(ks, kb, rho_b):
     return _scalar(Y), _scalar(nu), _scalar(mu), _scalar(lam)
 
 
-def beams_from_moduli(Y, nu, rho_b):
-    """Eq. 8 inverted: (ks, kb) giving Young's modulus Y and Poisson ratio nu
-    for rho_b beams per unit area:
+def beams_from_moduli(Y: ArrayLike, nu: ArrayLike, rho_b: ArrayLike
+                      ) -> tuple[float | np.ndarray, float | np.ndarray]:
+    """Eq. 8 inverted: the beam stiffnesses that give Y and nu.
 
-        ks = 2 Y / (rho_b (1 - nu)),   kb = Y (1 - 3 nu) / (rho_b (1 - nu^2))
+    ks = 2 Y / (rho_b (1 - nu)),   kb = Y (1 - 3 nu) / (rho_b (1 - nu^2))
 
-    Raises ValueError for nu > 1/3 (would need kb < 0: the beam lattice
-    cannot be that incompressible) and for nu <= -1 (ks would be infinite or
-    negative), and for Y <= 0 or rho_b <= 0.
+    Parameters
+    ----------
+    Y : float or array_like
+        2D Young's modulus (> 0).
+    nu : float or array_like
+        2D Poisson ratio, -1 < nu <= 1/3.
+    rho_b : float or array_like
+        Beams per unit area (> 0).
+
+    Returns
+    -------
+    ks, kb : float or numpy.ndarray
+        Axial and bending stiffness (kb = 0 for nu = 1/3).
+
+    Raises
+    ------
+    ValueError
+        For nu > 1/3 (would need kb < 0: the beam lattice cannot be that
+        incompressible), nu <= -1 (ks would be infinite or negative), Y <= 0
+        or rho_b <= 0.
     """
     Y = np.asarray(Y, float)
     nu = np.asarray(nu, float)
@@ -80,27 +122,81 @@ def beams_from_moduli(Y, nu, rho_b):
     return _scalar(ks), _scalar(kb)
 
 
-def rho_b(n_beams, area):
-    """Beams per unit area: rho_b = n_beams / area."""
+def rho_b(n_beams: int | float, area: float) -> float:
+    """Beams per unit area, rho_b = n_beams / area.
+
+    Parameters
+    ----------
+    n_beams : int or float
+        Number of beams.
+    area : float
+        Area of the region (> 0).
+
+    Returns
+    -------
+    float
+        rho_b.
+    """
     if area <= 0:
         raise ValueError("rho_b: area must be > 0")
     return float(n_beams) / float(area)
 
 
-def c_C(rho, radius):
-    """Dimensionless beam density c_C = rho_b <r>^2 (doc/model.md section 7:
-    rho_b = c_C / r^2), with <r> the mean disc radius."""
+def c_C(rho: float, radius: ArrayLike) -> float:
+    """Dimensionless beam density c_C = rho_b <r>^2.
+
+    doc/model.md section 7: rho_b = c_C / r^2, with <r> the mean disc radius.
+
+    Parameters
+    ----------
+    rho : float
+        Beams per unit area rho_b.
+    radius : float or array_like
+        Disc radii (or one mean radius).
+
+    Returns
+    -------
+    float
+        c_C.
+    """
     return float(rho) * float(np.mean(np.asarray(radius, float))) ** 2
 
 
-def rho_b_from_cC(cC, radius):
-    """rho_b = c_C / <r>^2 for discs of the given radii (or one mean radius)."""
+def rho_b_from_cC(cC: float, radius: ArrayLike) -> float:
+    """Beams per unit area rho_b = c_C / <r>^2.
+
+    Parameters
+    ----------
+    cC : float
+        Dimensionless beam density c_C.
+    radius : float or array_like
+        Disc radii (or one mean radius).
+
+    Returns
+    -------
+    float
+        rho_b.
+    """
     return float(cC) / float(np.mean(np.asarray(radius, float))) ** 2
 
 
-def lame_from_young(Y, nu):
-    """2D Lame constants (mu, lam) from 2D Young's modulus and Poisson ratio:
-    mu = Y / (2 (1 + nu)), lam = Y nu / (1 - nu^2)."""
+def lame_from_young(Y: float, nu: float) -> tuple[float, float]:
+    """2D Lame constants from the 2D Young's modulus and Poisson ratio.
+
+    mu = Y / (2 (1 + nu)), lam = Y nu / (1 - nu^2).
+
+    Parameters
+    ----------
+    Y : float
+        2D Young's modulus.
+    nu : float
+        2D Poisson ratio, -1 < nu < 1.
+
+    Returns
+    -------
+    mu, lam : float
+        Shear modulus and first Lame constant.
+    """
     Y = float(Y)
     nu = float(nu)
     if not (-1.0 < nu < 1.0):
@@ -108,11 +204,24 @@ def lame_from_young(Y, nu):
     return Y / (2.0 * (1.0 + nu)), Y * nu / (1.0 - nu * nu)
 
 
-def p_wave_speed(Y, nu, rho_area):
+def p_wave_speed(Y: float, nu: float, rho_area: float) -> float:
     """2D P-wave speed sqrt((lambda + 2 mu)/rho_A) = sqrt(Y / (rho_A (1 - nu^2))).
 
-    rho_area: mass per unit area of the lattice (sum of disc masses / area;
-    for discs of density rho and packing fraction phi, rho_A = rho phi)."""
+    Parameters
+    ----------
+    Y : float
+        2D Young's modulus.
+    nu : float
+        2D Poisson ratio.
+    rho_area : float
+        Mass per unit area of the lattice (sum of disc masses / area; for
+        discs of density rho and packing fraction phi, rho_A = rho phi).
+
+    Returns
+    -------
+    float
+        The P-wave speed.
+    """
     if rho_area <= 0:
         raise ValueError("p_wave_speed: rho_area (mass per unit area) must be > 0")
     mu, lam = lame_from_young(Y, nu)
