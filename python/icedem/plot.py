@@ -9,6 +9,11 @@
 * ``plot_size_distribution``: log-binned n(s) with the power-law fit.
 """
 
+from __future__ import annotations
+
+import os
+from typing import TYPE_CHECKING, Any, Callable, Sequence
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -16,22 +21,71 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
 
+from numpy.typing import ArrayLike  # noqa: E402
+
 from .lattice import index_pairs  # noqa: E402
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .fragments import CutoffFit, PowerLawFit
+    from .io import DumpFrame
 
 __all__ = ["plot_lattice", "plot_frame", "frame_colors", "FragmentColors", "animate",
            "plot_size_distribution"]
 
 
-def plot_lattice(x, radius, beams=None, ids=None, beam_values=None, disc_values=None,
-                 out=None, ax=None, beam_cmap="coolwarm", disc_cmap="tab20",
-                 beam_label=None, disc_label=None, box=None, dpi=150, title=None,
-                 disc_colors=None, clim=None, linewidth=0.3):
-    """Discs as circles (coloured by ``disc_values``: fragment ID, speed ...,
-    or explicit RGBA ``disc_colors`` (N, 4), or plain grey) and beams as
-    lines (coloured by ``beam_values``: strain, energy ..., or black).
-    beams: (M, 2) atom IDs (with ``ids``) or 0-based indices.  ``clim``:
-    colour limits of ``disc_values`` (default: their range).  Saves a PNG to
-    ``out`` if given; returns the figure."""
+def plot_lattice(x: ArrayLike, radius: ArrayLike, beams: ArrayLike | None = None,
+                 ids: ArrayLike | None = None, beam_values: ArrayLike | None = None,
+                 disc_values: ArrayLike | None = None, out: str | os.PathLike | None = None,
+                 ax: Axes | None = None, beam_cmap: str = "coolwarm", disc_cmap: str = "tab20",
+                 beam_label: str | None = None, disc_label: str | None = None,
+                 box: Sequence[float] | None = None, dpi: int = 150, title: str | None = None,
+                 disc_colors: ArrayLike | None = None, clim: Sequence[float] | None = None,
+                 linewidth: float = 0.3) -> Figure:
+    """Draw discs as circles and beams as lines.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) disc centres.
+    radius : array_like
+        (N,) disc radii.
+    beams : array_like, optional
+        (M, 2) beams as atom IDs (with ``ids``) or 0-based indices.
+    ids : array_like, optional
+        Atom IDs in the order of ``x``.
+    beam_values : array_like, optional
+        Per-beam values (strain, energy ...) colouring the beams; default black.
+    disc_values : array_like, optional
+        Per-disc values (fragment ID, speed ...) colouring the discs.
+    out : str or os.PathLike, optional
+        PNG file to save to.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; default a new figure.
+    beam_cmap, disc_cmap : str, optional
+        Colour maps of beams and discs.
+    beam_label, disc_label : str, optional
+        Colour-bar labels.
+    box : sequence of float, optional
+        (xlo, xhi, ylo, yhi) axis limits.
+    dpi : int, optional
+        Resolution of the saved image.
+    title : str, optional
+        Axes title.
+    disc_colors : array_like, optional
+        Explicit (N, 4) RGBA colours of the discs (instead of values).
+    clim : sequence of float, optional
+        Colour limits of ``disc_values`` (default: their range).
+    linewidth : float, optional
+        Line width of the beams.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     x = np.asarray(x, float)[:, :2]
     r = np.asarray(radius, float)
     if ax is None:
@@ -92,9 +146,39 @@ def plot_lattice(x, radius, beams=None, ids=None, beam_values=None, disc_values=
     return fig
 
 
-def plot_size_distribution(sizes, fit=None, cutoff=None, out=None, bins_per_decade=5,
-                           discrete=None, ax=None, dpi=150, title=None):
-    """Log-binned n(s) with an optional PowerLawFit / CutoffFit overlay."""
+def plot_size_distribution(sizes: ArrayLike, fit: PowerLawFit | None = None,
+                           cutoff: CutoffFit | None = None,
+                           out: str | os.PathLike | None = None, bins_per_decade: int = 5,
+                           discrete: bool | None = None, ax: Axes | None = None, dpi: int = 150,
+                           title: str | None = None) -> Figure:
+    """Log-binned n(s) with an optional power-law or cut-off fit overlay.
+
+    Parameters
+    ----------
+    sizes : array_like
+        Fragment sizes.
+    fit : icedem.fragments.PowerLawFit, optional
+        Power-law fit drawn above its s_min.
+    cutoff : icedem.fragments.CutoffFit, optional
+        Power law with cut-off drawn above its s_min.
+    out : str or os.PathLike, optional
+        Image file to save to.
+    bins_per_decade : int, optional
+        Bins per factor 10 of size.
+    discrete : bool, optional
+        None: discrete if all sizes are integers.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into.
+    dpi : int, optional
+        Resolution of the saved image.
+    title : str, optional
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     from .fragments import log_binned_distribution
 
     s = np.asarray(sizes, float)
@@ -137,9 +221,36 @@ def plot_size_distribution(sizes, fit=None, cutoff=None, out=None, bins_per_deca
     return fig
 
 
-def plot_profile(results, value="vx", along="y", out=None, ax=None, dpi=120, title=None):
-    """A profile of ``ProfileAnalysis(...).results``: the bin means (with
-    their standard errors) against the bin centres, the coordinate upwards."""
+def plot_profile(results: Any, value: str = "vx", along: str = "y",
+                 out: str | os.PathLike | None = None, ax: Axes | None = None, dpi: int = 120,
+                 title: str | None = None) -> Figure:
+    """Draw a profile of ``ProfileAnalysis(...).results``.
+
+    The bin means (with their standard errors) against the bin centres, the
+    coordinate upwards.
+
+    Parameters
+    ----------
+    results : MDAnalysis.analysis.results.Results
+        ``ProfileAnalysis(...).run().results``.
+    value : str, optional
+        Name of the averaged quantity (axis label).
+    along : str, optional
+        Name of the coordinate (axis label).
+    out : str or os.PathLike, optional
+        Image file to save to.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into.
+    dpi : int, optional
+        Resolution of the saved image.
+    title : str, optional
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     if ax is None:
         fig, ax = plt.subplots(figsize=(4.5, 4))
     else:
@@ -179,12 +290,22 @@ class FragmentColors:
     A label keeps the colour it got when first seen.  A new label gets the
     palette colour least used by the other labels present in the same frame,
     so the colours of one frame are all different as long as it has no more
-    labels than the palette has colours (18).  With ``body`` the largest
-    fragment of each frame is drawn grey (the glacier).  Label 0 (a disc
-    without beams, compute icedem/fragments) is a fragment of its own per
-    disc."""
+    labels than the palette has colours (18).  Label 0 (a disc without
+    beams, compute icedem/fragments) is a fragment of its own per disc.
 
-    def __init__(self, palette=FRAGMENT_PALETTE, body=True, body_color=BODY_COLOR):
+    Parameters
+    ----------
+    palette : sequence of colour, optional
+        The colours handed out to labels (default 18 tab20 colours).
+    body : bool, optional
+        Draw the largest fragment of each frame (the glacier) in
+        ``body_color``.
+    body_color : colour, optional
+        Colour of the body (default light grey).
+    """
+
+    def __init__(self, palette: Sequence[Any] = FRAGMENT_PALETTE, body: bool = True,
+                 body_color: Any = BODY_COLOR) -> None:
         self.palette = [matplotlib.colors.to_rgba(c) for c in palette]
         self.body = body
         self.body_color = matplotlib.colors.to_rgba(body_color)
@@ -233,18 +354,46 @@ def _damage(frame, reference, column):
     return np.clip(dmg, 0.0, 1.0)
 
 
-def frame_colors(frame, color_by="fragment", column="c_frag", damage_column="c_nb",
-                 reference=None, categorical=None):
-    """Disc colouring of one dump frame: ``(values, kind, label)``.
+def frame_colors(frame: DumpFrame, color_by: str = "fragment", column: str = "c_frag",
+                 damage_column: str = "c_nb", reference: DumpFrame | None = None,
+                 categorical: bool | None = None
+                 ) -> tuple[np.ndarray | None, str, str | None]:
+    """Disc colouring of one dump frame.
 
-    color_by: ``fragment`` (the fragment-ID ``column``; kind 'labels'),
-    ``speed`` (|(vx, vy)|), ``damage`` (1 - nb/nb0 clipped to [0, 1]: the
-    fraction of its beams a disc has lost since ``reference``, from a
-    beams-per-disc column ``damage_column``, e.g. ``compute nb all
-    nbond/atom`` dumped as c_nb; beams re-created by creep count back),
-    ``none``, or any column name (kind 'values'; 'labels' when
-    ``categorical`` or the name starts with c_frag).  Missing columns raise
-    ``io.ColumnError``."""
+    Parameters
+    ----------
+    frame : icedem.io.DumpFrame
+        The frame.
+    color_by : str, optional
+        ``fragment`` (the fragment-ID ``column``; kind 'labels'), ``speed``
+        (|(vx, vy)|), ``damage`` (1 - nb/nb0 clipped to [0, 1]: the fraction
+        of its beams a disc has lost since ``reference``), ``none``, or any
+        column name (kind 'values'; 'labels' when ``categorical`` or the
+        name starts with c_frag).
+    column : str, optional
+        The fragment-ID column.
+    damage_column : str, optional
+        Beams-per-disc column for ``damage``, e.g. ``compute nb all
+        nbond/atom`` dumped as c_nb (beams re-created by creep count back).
+    reference : icedem.io.DumpFrame, optional
+        Frame of nb0 for ``damage`` (default ``frame`` itself).
+    categorical : bool, optional
+        Draw a column as labels.
+
+    Returns
+    -------
+    values : numpy.ndarray or None
+        Per-disc values or labels (None for ``none``).
+    kind : str
+        'labels', 'values' or 'none'.
+    label : str or None
+        Colour-bar label.
+
+    Raises
+    ------
+    icedem.io.ColumnError
+        A column needed is missing.
+    """
     if color_by == "none":
         return None, "none", None
     if color_by == "fragment":
@@ -263,17 +412,62 @@ def frame_colors(frame, color_by="fragment", column="c_frag", damage_column="c_n
     return vals, "labels" if categorical else "values", color_by
 
 
-def plot_frame(frame, color_by="fragment", ax=None, out=None, column="c_frag",
-               damage_column="c_nb", reference=None, categorical=None, colors=None,
-               clim=None, cmap="viridis", colorbar=True, radius="radius", box=None,
-               beams=None, beam_values=None, beam_label=None, title=None, dpi=150,
-               linewidth=0.3):
-    """Snapshot of one dump frame (``io.DumpFrame``): discs coloured as
-    ``frame_colors`` says (fragments with ``FragmentColors``, or pass
-    ``colors`` to keep a label's colour over several frames), optional
-    beams.  ``clim`` fixes the colour range of continuous values.  Saves to
-    ``out`` if given; returns the figure.  The frame-drawing function of the
-    ``icedem plot`` command and of ``animate``."""
+def plot_frame(frame: DumpFrame, color_by: str = "fragment", ax: Axes | None = None,
+               out: str | os.PathLike | None = None, column: str = "c_frag",
+               damage_column: str = "c_nb", reference: DumpFrame | None = None,
+               categorical: bool | None = None, colors: FragmentColors | None = None,
+               clim: Sequence[float] | None = None, cmap: str = "viridis",
+               colorbar: bool = True, radius: str = "radius",
+               box: Sequence[float] | None = None, beams: ArrayLike | None = None,
+               beam_values: ArrayLike | None = None, beam_label: str | None = None,
+               title: str | None = None, dpi: int = 150, linewidth: float = 0.3) -> Figure:
+    """Snapshot of one dump frame.
+
+    The frame-drawing function of the ``icedem plot`` command and of
+    ``animate``.
+
+    Parameters
+    ----------
+    frame : icedem.io.DumpFrame
+        The frame (columns ``x``, ``y``, ``radius`` and the colouring's).
+    color_by : str, optional
+        Colouring, as in ``frame_colors``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into.
+    out : str or os.PathLike, optional
+        Image file to save to.
+    column, damage_column, reference, categorical : optional
+        As in ``frame_colors``.
+    colors : FragmentColors, optional
+        Keeps a label's colour over several frames (default a new one).
+    clim : sequence of float, optional
+        Colour range of continuous values.
+    cmap : str, optional
+        Colour map of continuous values.
+    colorbar : bool, optional
+        Draw a colour bar for continuous values.
+    radius : str, optional
+        Radius column.
+    box : sequence of float, optional
+        (xlo, xhi, ylo, yhi) axis limits.
+    beams : array_like, optional
+        (M, 2) beam atom IDs to draw.
+    beam_values : array_like, optional
+        Per-beam values colouring the beams.
+    beam_label : str, optional
+        Colour-bar label of the beams.
+    title : str, optional
+        Axes title.
+    dpi : int, optional
+        Resolution of the saved image.
+    linewidth : float, optional
+        Line width of the beams.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     vals, kind, label = frame_colors(frame, color_by, column, damage_column, reference,
                                      categorical)
     r = frame.column(radius)
@@ -311,23 +505,61 @@ def _movie_writer(out, fps):
     raise ValueError(f"{out}: unknown movie format '{ext}' (use .gif, or .mp4 with ffmpeg)")
 
 
-def animate(dump, out, color_by="fragment", every=1, fps=5, column="c_frag",
-            damage_column="c_nb", categorical=None, box=None, dt=None, figsize=None,
-            dpi=80, cmap="viridis", clim=None, linewidth=0.2, on_frame=None, title=None):
+def animate(dump: str | os.PathLike | Sequence[DumpFrame], out: str | os.PathLike,
+            color_by: str = "fragment", every: int = 1, fps: float = 5,
+            column: str = "c_frag", damage_column: str = "c_nb",
+            categorical: bool | None = None, box: Sequence[float] | None = None,
+            dt: float | None = None, figsize: tuple[float, float] | None = None,
+            dpi: int = 80, cmap: str = "viridis", clim: Sequence[float] | None = None,
+            linewidth: float = 0.2, on_frame: Callable[[Axes, DumpFrame], Any] | None = None,
+            title: str | None = None) -> int:
     """Write the frames of a dump custom file as an animation.
 
-    dump: path of a dump (or a list of ``io.DumpFrame``); out: ``.gif``
-    (matplotlib's PillowWriter) or ``.mp4`` (only with ffmpeg installed).
     Every ``every``-th frame is drawn by ``plot_frame`` with one colouring
     for the whole movie: fragment colours kept per label
-    (``FragmentColors``), one colour range for continuous values (``clim``;
-    default 0 .. the 99th percentile of all frames for speed and columns,
-    0 .. 1 for damage, whose reference is the first frame), fixed axis limits
-    (``box`` = (xlo, xhi, ylo, yhi); default: the extent of all frames).
-    ``dt``: time step, to show t = (step - first step) dt in the titles;
-    ``title``: format string with {step}, {time}, {index}.  ``on_frame(ax,
-    frame)`` may draw extras (a water line).  Returns the number of frames
-    written."""
+    (``FragmentColors``), one colour range for continuous values, fixed axis
+    limits.  Columns are checked on the first frame, before any drawing.
+
+    Parameters
+    ----------
+    dump : str, os.PathLike or sequence of icedem.io.DumpFrame
+        Path of a dump, or its frames.
+    out : str or os.PathLike
+        ``.gif`` (matplotlib's PillowWriter) or ``.mp4`` (only with ffmpeg
+        installed).
+    color_by : str, optional
+        Colouring, as in ``frame_colors``.
+    every : int, optional
+        Draw every ``every``-th frame (>= 1).
+    fps : float, optional
+        Frames per second.
+    column, damage_column, categorical : optional
+        As in ``frame_colors``; the damage reference is the first frame.
+    box : sequence of float, optional
+        (xlo, xhi, ylo, yhi); default the extent of all frames.
+    dt : float, optional
+        Time step: titles show t = (step - first step) dt.
+    figsize : tuple of float, optional
+        Figure size in inches.
+    dpi : int, optional
+        Resolution.
+    cmap : str, optional
+        Colour map of continuous values.
+    clim : sequence of float, optional
+        Colour range; default 0 .. the 99th percentile of all frames (0 .. 1
+        for damage).
+    linewidth : float, optional
+        Line width of the beams.
+    on_frame : callable, optional
+        ``on_frame(ax, frame)`` draws extras (a water line).
+    title : str, optional
+        Format string with {step}, {time}, {index}.
+
+    Returns
+    -------
+    int
+        The number of frames written.
+    """
     from .io import iter_dump
 
     if every < 1:
