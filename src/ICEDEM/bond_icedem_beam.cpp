@@ -378,7 +378,7 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
   double *ben = nullptr;
   if (energy_step == update->ntimestep) {
     if (nbondlist > maxbenergy) {
-      maxbenergy = nbondlist + nbondlist / 4 + 64;
+      maxbenergy = nbondlist + nbondlist / 64 + 64;
       memory->destroy(benergy);
       memory->create(benergy, maxbenergy, "icedem/beam:benergy");
     }

@@ -265,7 +265,7 @@ void FixIcedemBeamHistory::post_neighbor()
   const int nbondlist = neighbor->nbondlist;
   int **bondlist = neighbor->bondlist;
   if (nbondlist > maxbondlist) {
-    maxbondlist = nbondlist + nbondlist / 4 + 64;
+    maxbondlist = nbondlist + nbondlist / 64 + 64;    // beams mostly break: little margin
     memory->destroy(bslot);
     memory->destroy(bref);
     memory->destroy(bswap);
@@ -938,4 +938,66 @@ FixIcedemBeamHistory::AddResult FixIcedemBeamHistory::add_beam(int i, tagint par
   h[m * NHIST + HTAG] = (double) partner;
   if (r) memcpy(slot_ref(i, m), r, ICEDEM::REF_SIZE * sizeof(double));
   return ADD_OK;
+}
+
+/* ----------------------------------------------------------------------
+   icedem/create_beams: a beam decided by the owner of its lower-ID atom
+   whose partner is a ghost there must reach the partner's owner.  The
+   requests sit on the ghost copies and go back along LAMMPS' reverse
+   communication (variable size): a copy relayed through another rank (a
+   ghost cutoff longer than a subdomain) arrives there on a ghost and moves
+   on in a later swap.  Cost: the ghosts' requests only, no all-to-all.
+------------------------------------------------------------------------- */
+
+void FixIcedemBeamHistory::send_to_owners(const std::vector<std::pair<int, tagint>> &requests,
+                                          std::vector<std::pair<int, tagint>> &received)
+{
+  relay.clear();
+  for (const auto &r : requests) relay[r.first].push_back(r.second);
+  comm->reverse_comm_variable(this);
+  received.clear();
+  for (const auto &kv : relay)
+    if (kv.first < atom->nlocal)
+      for (tagint t : kv.second) received.emplace_back(kv.first, t);
+  relay.clear();
+  // the same order on any run (unordered_map's order is not)
+  std::sort(received.begin(), received.end());
+  received.erase(std::unique(received.begin(), received.end()), received.end());
+}
+
+int FixIcedemBeamHistory::pack_reverse_comm_size(int n, int first)
+{
+  int size = 0;
+  for (int i = first; i < first + n; i++) {
+    auto it = relay.find(i);
+    size += 1 + (it == relay.end() ? 0 : (int) it->second.size());
+  }
+  return size;
+}
+
+int FixIcedemBeamHistory::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    auto it = relay.find(i);
+    if (it == relay.end()) {
+      buf[m++] = 0.0;
+      continue;
+    }
+    buf[m++] = (double) it->second.size();
+    for (tagint t : it->second) buf[m++] = ubuf(t).d;
+    relay.erase(it);    // handed on: the ghost keeps no copy
+  }
+  return m;
+}
+
+void FixIcedemBeamHistory::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    const int cnt = (int) buf[m++];
+    if (!cnt) continue;
+    auto &v = relay[list[k]];
+    for (int c = 0; c < cnt; c++) v.push_back((tagint) ubuf(buf[m++]).i);
+  }
 }

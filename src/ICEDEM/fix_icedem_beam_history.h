@@ -14,6 +14,8 @@ FixStyle(ICEDEM_BEAM_HISTORY,FixIcedemBeamHistory);
 
 #include "fix.h"
 
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -129,6 +131,16 @@ class FixIcedemBeamHistory : public Fix {
   // true if owned atom i has an active beam to partner
   bool has_beam(int i, tagint partner) const;
 
+  // ---- icedem/create_beams: decisions travel to the partners' owners -------
+  // requests: (local index of an atom this rank holds as a ghost, partner ID)
+  // received: (owned atom, partner ID) for the owned atoms of this rank.
+  // One reverse communication (variable size), no all-to-all.
+  void send_to_owners(const std::vector<std::pair<int, tagint>> &requests,
+                      std::vector<std::pair<int, tagint>> &received);
+  int pack_reverse_comm_size(int, int) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+
   // ---- break events (compute icedem/breaks) ------------------------------
   // recorded only while wanted (set by that compute)
   void want_events(bool on);
@@ -145,6 +157,7 @@ class FixIcedemBeamHistory : public Fix {
   int nslot;        // slots per atom (follows atom->bond_per_atom)
   std::vector<IcedemBreakEvent> events;
   bool want_ev;
+  std::unordered_map<int, std::vector<tagint>> relay;    // send_to_owners: per local atom
   int maxbondlist;
   int *firstentry;    // per owned atom: its first bond-list entry (or -1)
   int maxfirst;

@@ -11,6 +11,13 @@
    edges of a 300-disc packing missing with a 5 m margin, 44 with a tight
    box).  This command therefore builds each cell itself, without any box.
 
+   Phases (one function each): parse the command; ghosts and the ghost
+   cutoff R (candidates: the group discs within R, from bins); the
+   Voronoi/Delaunay test and the C rule, decided by the owner of the
+   lower-ID disc; the decisions whose partner is a ghost go to the partner's
+   owner by LAMMPS' reverse communication (no all-to-all); a capacity check
+   before anything changes; the edits; the report.
+
    Each owned disc i of the group gets its Voronoi cell, cut out of a square
    of half-size 2R (R = ghost cutoff) by the bisectors of all other group
    discs (owned or ghost) within distance R, nearest first (ties by atom ID),
@@ -35,6 +42,7 @@
 #include "group.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "update.h"
 
 
 #include <algorithm>
@@ -132,53 +140,69 @@ void voronoi_cell(const std::vector<Cand> &cand, double B, std::vector<Edge> &ed
 
 /* ---------------------------------------------------------------------- */
 
-IcedemCreateBeams::IcedemCreateBeams(LAMMPS *lmp) : Command(lmp) {}
+IcedemCreateBeams::IcedemCreateBeams(LAMMPS *lmp) : Command(lmp), hist(nullptr) {}
 
 /* ---------------------------------------------------------------------- */
 
 void IcedemCreateBeams::command(int narg, char **arg)
+{
+  Settings s = parse(narg, arg);
+  candidates(s);
+  Report rep;
+  const std::vector<Pair> mine = delaunay(s, rep);
+  const std::vector<Edit> edits = exchange(mine);
+  check_capacity(s, edits);
+  apply(s, edits, rep);
+}
+
+/* ----------------------------------------------------------------------
+   phase 1: the command line and the system's requirements
+------------------------------------------------------------------------- */
+
+IcedemCreateBeams::Settings IcedemCreateBeams::parse(int narg, char **arg)
 {
   if (!domain->box_exist)
     error->all(FLERR, "icedem/create_beams command before simulation box is defined");
   if (narg < 3)
     error->all(FLERR, "icedem/create_beams needs: group-ID C btype [maxbeams N] [tol T]");
 
+  Settings s;
+  s.group = arg[0];
   const int igroup = group->find(arg[0]);
   if (igroup < 0) error->all(FLERR, "icedem/create_beams: group {} does not exist", arg[0]);
-  const int groupbit = group->bitmask[igroup];
-  const double C = utils::numeric(FLERR, arg[1], false, lmp);
-  const int btype = utils::inumeric(FLERR, arg[2], false, lmp);
+  s.igroup = igroup;
+  s.groupbit = group->bitmask[igroup];
+  s.C = utils::numeric(FLERR, arg[1], false, lmp);
+  s.btype = utils::inumeric(FLERR, arg[2], false, lmp);
 
-  int maxbeams = -1;
-  double tol = 1.0e-9;
   int iarg = 3;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "maxbeams") == 0) {
       if (iarg + 1 >= narg) error->all(FLERR, "icedem/create_beams: maxbeams needs a value");
-      maxbeams = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (maxbeams < 0) error->all(FLERR, "icedem/create_beams: maxbeams must be >= 0");
+      s.maxbeams = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (s.maxbeams < 0) error->all(FLERR, "icedem/create_beams: maxbeams must be >= 0");
       iarg += 2;
     } else if (strcmp(arg[iarg], "tol") == 0) {
       if (iarg + 1 >= narg) error->all(FLERR, "icedem/create_beams: tol needs a value");
-      tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(tol >= 0.0 && tol < 0.1))
-        error->all(FLERR, "icedem/create_beams: tol must be in [0, 0.1) (got {})", tol);
+      s.tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(s.tol >= 0.0 && s.tol < 0.1))
+        error->all(FLERR, "icedem/create_beams: tol must be in [0, 0.1) (got {})", s.tol);
       iarg += 2;
     } else {
       error->all(FLERR, "icedem/create_beams: unknown keyword {}", arg[iarg]);
     }
   }
 
-  if (!(C >= 1.0))
+  if (!(s.C >= 1.0))
     error->all(FLERR,
                "icedem/create_beams: C = {} < 1 would leave touching discs unjoined "
                "(Eq. 7 needs C >= 1)",
-               C);
-  if (C > 2.0 && comm->me == 0)
+               s.C);
+  if (s.C > 2.0 && comm->me == 0)
     error->warning(FLERR,
                    "icedem/create_beams: C = {} > 2 may join discs across a disc between them "
                    "(doc/model.md section 6)",
-                   C);
+                   s.C);
   if (domain->dimension != 2)
     error->all(FLERR, "icedem/create_beams requires a 2d simulation (dimension 2)");
   if (domain->triclinic) error->all(FLERR, "icedem/create_beams requires an orthogonal box");
@@ -187,55 +211,78 @@ void IcedemCreateBeams::command(int narg, char **arg)
                "icedem/create_beams needs bonds per atom > 0 (atom_style bpm/sphere and "
                "extra/bond/per/atom of create_box, or extra bond per atom of read_data)");
   if (!atom->radius_flag) error->all(FLERR, "icedem/create_beams needs atom attribute radius");
-  if (btype < 1 || btype > atom->nbondtypes)
-    error->all(FLERR, "icedem/create_beams: bond type {} out of range 1..{}", btype,
+  if (s.btype < 1 || s.btype > atom->nbondtypes)
+    error->all(FLERR, "icedem/create_beams: bond type {} out of range 1..{}", s.btype,
                atom->nbondtypes);
   if (force->newton_bond)
     error->all(FLERR, "icedem/create_beams requires newton_bond off (use: newton on off)");
 
-  const bigint ngroup = group->count(igroup);
-  if (ngroup == 0) error->all(FLERR, "icedem/create_beams: group {} has no discs", arg[0]);
+  s.ngroup = group->count(igroup);
+  if (s.ngroup == 0) error->all(FLERR, "icedem/create_beams: group {} has no discs", arg[0]);
+  return s;
+}
 
-  // current ghosts, as create_bonds does it
+/* ----------------------------------------------------------------------
+   phase 2: current ghosts (as create_bonds does it) and the ghost cutoff R.
+   The candidates of each disc are the group discs within R, found through
+   bins of size R/2 (phase 3).  An occasional full neighbour list of LAMMPS
+   with cutoff R gives the same candidates but stores them: measured at 1e6
+   discs (bench/create_beams_bench.py) it took 190 MB more and 40 % more
+   time than the bins, so the bins stay.
+------------------------------------------------------------------------- */
+
+void IcedemCreateBeams::candidates(Settings &s)
+{
   lmp->init();
   domain->pbc();
   domain->reset_box();
   comm->setup();
+  s.R = std::min(comm->cutghost[0], comm->cutghost[1]);
+
+  // the beams' history (made here if no bond_style icedem/beam has made it yet):
+  // new beams get a slot marked "not yet seen", stress-free at their first evaluation
+  hist = FixIcedemBeamHistory::get(lmp, true);
+  if (!hist) error->all(FLERR, "icedem/create_beams could not create the beam history fix");
+
+  double rmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & s.groupbit) rmax = std::max(rmax, atom->radius[i]);
+  MPI_Allreduce(&rmax, &s.rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  // R is the ghost cutoff itself (max of comm_modify cutoff and pair cutoff + skin), so
+  // the advice is 2 C r_max, no skin; rounded up so that the printed value passes.
+  if (!(s.R >= 2.0 * s.C * s.rmax))
+    error->all(FLERR,
+               "icedem/create_beams: ghost cutoff {:.6g} shorter than the longest possible beam "
+               "{:.6g} = 2 C r_max; use comm_modify cutoff {:.6g} or more",
+               s.R, 2.0 * s.C * s.rmax, 2.0 * s.C * s.rmax * (1.0 + 1e-5));
+
+  // ghosts of the current positions (as create_bonds does it)
   if (neighbor->style) neighbor->setup_bins();
   comm->exchange();
   comm->borders();
 
-  // the beams' history (made here if no bond_style icedem/beam has made it yet):
-  // new beams get a slot marked "not yet seen", stress-free at their first evaluation
-  auto *hist = FixIcedemBeamHistory::get(lmp, true);
-  if (!hist) error->all(FLERR, "icedem/create_beams could not create the beam history fix");
+}
 
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
+/* ----------------------------------------------------------------------
+   phase 3: cells of owned discs; a pair is decided by its lower-ID disc's
+   owner (Delaunay edge, C rule)
+------------------------------------------------------------------------- */
+
+std::vector<IcedemCreateBeams::Pair> IcedemCreateBeams::delaunay(const Settings &s, Report &rep)
+{
   double **x = atom->x;
   const double *radius = atom->radius;
   const int *mask = atom->mask;
   const tagint *tag = atom->tag;
-
-  double rmax = 0.0;
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit) rmax = std::max(rmax, radius[i]);
-  double rmax_all = 0.0;
-  MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
-  const double R = std::min(comm->cutghost[0], comm->cutghost[1]);
-  // R is the ghost cutoff itself (max of comm_modify cutoff and pair cutoff + skin), so
-  // the advice is 2 C r_max, no skin; rounded up so that the printed value passes.
-  if (!(R >= 2.0 * C * rmax_all))
-    error->all(FLERR,
-               "icedem/create_beams: ghost cutoff {:.6g} shorter than the longest possible beam "
-               "{:.6g} = 2 C r_max; use comm_modify cutoff {:.6g} or more",
-               R, 2.0 * C * rmax_all, 2.0 * C * rmax_all * (1.0 + 1e-5));
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double R = s.R;
 
   // bins of all group discs, owned and ghost
   std::vector<int> gidx;
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (int i = 0; i < nall; i++)
-    if (mask[i] & groupbit) {
+    if (mask[i] & s.groupbit) {
       gidx.push_back(i);
       for (int d = 0; d < 2; d++) {
         lo[d] = std::min(lo[d], x[i][d]);
@@ -265,18 +312,12 @@ void IcedemCreateBeams::command(int narg, char **arg)
   }
   const int reach = (int) ceil(R / hbin);
 
-  // cells of owned discs; candidate pairs decided by the lower-ID disc's owner
-  struct Pair {
-    tagint lo, hi;
-  };
-  std::vector<Pair> mine;    // accepted, low ID owned here
+  std::vector<Pair> mine;
   std::vector<Cand> cand;
   std::vector<Edge> edges;
-  bigint ncand = 0, nuncertain = 0;
-  double rho_uncertain = 0.0, lbeam_max = 0.0;
   int coincident = 0;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+    if (!(mask[i] & s.groupbit)) continue;
     int bx, by;
     binof(i, bx, by);
     cand.clear();
@@ -303,67 +344,61 @@ void IcedemCreateBeams::command(int narg, char **arg)
       const Cand &c = cand[k];
       if (c.tag < tag[i]) continue;    // decided by the other disc's owner
       const double d = sqrt(c.d2);
-      if (edges[k].len < tol * d) continue;    // degenerate (cocircular) edge
-      ncand++;
-      if (d > C * (radius[i] + radius[c.idx])) continue;
+      if (edges[k].len < s.tol * d) continue;    // degenerate (cocircular) edge
+      rep.ncand++;
+      if (d > s.C * (radius[i] + radius[c.idx])) continue;
       if (2.0 * edges[k].rho > R) {
-        nuncertain++;
-        rho_uncertain = std::max(rho_uncertain, edges[k].rho);
+        rep.nuncertain++;
+        rep.rho_uncertain = std::max(rep.rho_uncertain, edges[k].rho);
       }
-      lbeam_max = std::max(lbeam_max, d);
-      mine.push_back({tag[i], c.tag});
+      rep.lbeam_max = std::max(rep.lbeam_max, d);
+      mine.push_back({tag[i], c.tag, c.idx});
     }
   }
   int coincident_all = 0;
   MPI_Allreduce(&coincident, &coincident_all, 1, MPI_INT, MPI_MAX, world);
   if (coincident_all)
-    error->all(FLERR, "icedem/create_beams: two discs of group {} have the same centre", arg[0]);
-  std::sort(mine.begin(), mine.end(),
-            [](const Pair &a, const Pair &b) { return a.lo < b.lo || (a.lo == b.lo && a.hi < b.hi); });
+    error->all(FLERR, "icedem/create_beams: two discs of group {} have the same centre",
+               s.group);
+  std::sort(mine.begin(), mine.end(), [](const Pair &a, const Pair &b) {
+    return a.lo < b.lo || (a.lo == b.lo && a.hi < b.hi);
+  });
   mine.erase(std::unique(mine.begin(), mine.end(),
                          [](const Pair &a, const Pair &b) { return a.lo == b.lo && a.hi == b.hi; }),
              mine.end());
+  return mine;
+}
 
-  // the owner of each higher-ID disc needs the pairs decided elsewhere
-  std::vector<tagint> sendbuf;
-  for (const Pair &p : mine) {
-    const int j = atom->map(p.hi);
-    if (j < 0 || j >= nlocal) {
-      sendbuf.push_back(p.lo);
-      sendbuf.push_back(p.hi);
-    }
-  }
-  const int nprocs = comm->nprocs;
-  std::vector<int> counts(nprocs), displs(nprocs);
-  int nsend = (int) sendbuf.size();
-  MPI_Allgather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  int ntot = 0;
-  for (int p = 0; p < nprocs; p++) {
-    displs[p] = ntot;
-    ntot += counts[p];
-  }
-  std::vector<tagint> recvbuf(std::max(ntot, 1));
-  MPI_Allgatherv(sendbuf.data(), nsend, MPI_LMP_TAGINT, recvbuf.data(), counts.data(),
-                 displs.data(), MPI_LMP_TAGINT, world);
+/* ----------------------------------------------------------------------
+   phase 4: every (owned atom, partner) edit of this rank: both sides of the
+   pairs decided here whose atoms it owns, and the sides of pairs decided
+   elsewhere for its atoms, received from the deciding owners through the
+   ghost copies (reverse communication)
+------------------------------------------------------------------------- */
 
-  // every (owned atom, partner) edit this rank makes
-  struct Edit {
-    int i;
-    tagint partner;
-    bool low;
-  };
+std::vector<IcedemCreateBeams::Edit> IcedemCreateBeams::exchange(const std::vector<Pair> &mine)
+{
+  const int nlocal = atom->nlocal;
   std::vector<Edit> edits;
+  std::vector<std::pair<int, tagint>> requests, received;
   for (const Pair &p : mine) {
     edits.push_back({atom->map(p.lo), p.hi, true});
     const int j = atom->map(p.hi);
     if (j >= 0 && j < nlocal) edits.push_back({j, p.lo, false});
+    else requests.emplace_back(p.j, p.lo);    // on the ghost copy the decision used
   }
-  for (int q = 0; q < ntot; q += 2) {
-    const int j = atom->map(recvbuf[q + 1]);
-    if (j >= 0 && j < nlocal) edits.push_back({j, recvbuf[q], false});
-  }
+  hist->send_to_owners(requests, received);
+  for (const auto &r : received) edits.push_back({r.first, r.second, false});
+  return edits;
+}
 
-  // capacity check before anything changes
+/* ----------------------------------------------------------------------
+   phase 5: capacity check before anything changes
+------------------------------------------------------------------------- */
+
+void IcedemCreateBeams::check_capacity(const Settings &s, const std::vector<Edit> &edits)
+{
+  const int nlocal = atom->nlocal;
   std::vector<int> nnew(nlocal, 0), nspec(nlocal, 0);
   for (const Edit &e : edits) {
     if (hist->has_beam(e.i, e.partner)) continue;
@@ -396,17 +431,24 @@ void IcedemCreateBeams::command(int narg, char **arg)
                "icedem/create_beams: a disc needs {} special-list slots, only {} exist; raise "
                "extra/special/per/atom (create_box) or 'extra special per atom' (read_data)",
                need_all[1], atom->maxspecial);
-  if (maxbeams >= 0 && need_all[2] > maxbeams)
+  if (s.maxbeams >= 0 && need_all[2] > s.maxbeams)
     error->all(FLERR,
                "icedem/create_beams: a disc would get {} beams, more than maxbeams {}; raise "
                "maxbeams or lower C",
-               need_all[2], maxbeams);
+               need_all[2], s.maxbeams);
+}
 
-  // apply: each owner edits its own discs
+/* ----------------------------------------------------------------------
+   phases 6 and 7: each owner edits its own discs; the report
+------------------------------------------------------------------------- */
+
+void IcedemCreateBeams::apply(const Settings &s, const std::vector<Edit> &edits,
+                              const Report &rep)
+{
   bigint created = 0, existing = 0;
   int failed = 0;
   for (const Edit &e : edits) {
-    const auto r = hist->add_beam(e.i, e.partner, btype, nullptr);
+    const auto r = hist->add_beam(e.i, e.partner, s.btype, nullptr);
     if (r == FixIcedemBeamHistory::ADD_OK) {
       if (e.low) created++;
     } else if (r == FixIcedemBeamHistory::ADD_EXISTS) {
@@ -421,18 +463,18 @@ void IcedemCreateBeams::command(int narg, char **arg)
     error->all(FLERR, "icedem/create_beams: internal error, a beam found no slot after the "
                       "capacity check");
 
-  bigint sums[4] = {created, existing, ncand, nuncertain}, sums_all[4];
+  bigint sums[4] = {created, existing, rep.ncand, rep.nuncertain}, sums_all[4];
   MPI_Allreduce(sums, sums_all, 4, MPI_LMP_BIGINT, MPI_SUM, world);
   atom->nbonds += sums_all[0];
 
   bigint ends = 0;
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit)
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & s.groupbit)
       for (int m = 0; m < atom->num_bond[i]; m++)
         if (atom->bond_type[i][m] > 0) ends++;
   bigint ends_all = 0;
   MPI_Allreduce(&ends, &ends_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  double lrho[2] = {lbeam_max, rho_uncertain}, grho[2];
+  double lrho[2] = {rep.lbeam_max, rep.rho_uncertain}, grho[2];
   MPI_Allreduce(lrho, grho, 2, MPI_DOUBLE, MPI_MAX, world);
 
   if (comm->me == 0) {
@@ -440,8 +482,9 @@ void IcedemCreateBeams::command(int narg, char **arg)
                    "icedem/create_beams: {} new beams of type {} ({} Delaunay edges, {} with "
                    "d <= {} (r1 + r2), {} already present)\n"
                    "  {} discs in group {}, mean coordination {:.6g}, longest new beam {:.6g}\n",
-                   sums_all[0], btype, sums_all[2], sums_all[0] + sums_all[1], C, sums_all[1],
-                   ngroup, arg[0], (double) ends_all / (double) ngroup, grho[0]);
+                   sums_all[0], s.btype, sums_all[2], sums_all[0] + sums_all[1], s.C,
+                   sums_all[1], s.ngroup, s.group, (double) ends_all / (double) s.ngroup,
+                   grho[0]);
     if (sums_all[3] > 0)
       error->warning(FLERR,
                      "icedem/create_beams: {} accepted beams lie on a Voronoi edge farther than "

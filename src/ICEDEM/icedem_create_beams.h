@@ -14,6 +14,9 @@ CommandStyle(icedem/create_beams,IcedemCreateBeams);
 
 #include "command.h"
 
+#include <utility>
+#include <vector>
+
 namespace LAMMPS_NS {
 
 // icedem/create_beams group-ID C btype [maxbeams N] [tol T]
@@ -28,6 +31,36 @@ class IcedemCreateBeams : public Command {
  public:
   IcedemCreateBeams(class LAMMPS *);
   void command(int, char **) override;
+
+ private:
+  struct Settings {
+    const char *group = nullptr;
+    int igroup = -1, groupbit = 0, btype = 1, maxbeams = -1;
+    double C = 0.0, tol = 1.0e-9;
+    bigint ngroup = 0;
+    double R = 0.0, rmax = 0.0;    // ghost cutoff, largest disc radius of the group
+  };
+  struct Pair {
+    tagint lo, hi;
+    int j;    // local index of hi's image (owned or ghost) in the decision
+  };
+  struct Edit {
+    int i;    // owned atom
+    tagint partner;
+    bool low;    // i is the lower ID (counts the beam)
+  };
+  struct Report {
+    bigint ncand = 0, nuncertain = 0;
+    double rho_uncertain = 0.0, lbeam_max = 0.0;
+  };
+  class FixIcedemBeamHistory *hist;
+
+  Settings parse(int, char **);
+  void candidates(Settings &);
+  std::vector<Pair> delaunay(const Settings &, Report &);
+  std::vector<Edit> exchange(const std::vector<Pair> &);
+  void check_capacity(const Settings &, const std::vector<Edit> &);
+  void apply(const Settings &, const std::vector<Edit> &, const Report &);
 };
 
 }    // namespace LAMMPS_NS
