@@ -101,6 +101,12 @@ if(ICEDEM_BUILD_PLUGIN)
   if(NOT ICEDEM_SIMD_CLONES)
     target_compile_definitions(icedemplugin PRIVATE ICEDEM_NO_CLONES)
   endif()
+  # test-only environment switches (tests/python: rank-disagreement repair,
+  # creep energy cache); never in an installed plugin
+  option(ICEDEM_TEST_KNOBS "Build the plugin with the test-only environment switches" OFF)
+  if(ICEDEM_TEST_KNOBS)
+    target_compile_definitions(icedemplugin PRIVATE ICEDEM_TEST_KNOBS)
+  endif()
 
   if(SKBUILD)
     install(TARGETS icedemplugin LIBRARY DESTINATION icedem/lib)

@@ -21,4 +21,9 @@ cmake -S . -B build/unit -DICEDEM_BUILD_PLUGIN=OFF -DICEDEM_BUILD_TESTS=ON \
 cmake --build build/unit -j 2 >/dev/null
 (cd build/unit && ctest --output-on-failure)
 
+# the plugin with the test-only switches (a few tests load it; never installed)
+cmake -S . -B build/knobs -DICEDEM_TEST_KNOBS=ON -DCMAKE_BUILD_TYPE=Release \
+  -DPython3_EXECUTABLE="$ROOT/.venv/bin/python" >/dev/null
+cmake --build build/knobs -j 2 --target icedemplugin >/dev/null
+
 .venv/bin/python -m pytest -q tests/python "$@"

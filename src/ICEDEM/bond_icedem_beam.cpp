@@ -218,11 +218,12 @@ void BondIcedemBeam::init_style()
     threshold[t] = (crit == ICEDEM::MEASURE_NONE) ? 1.0 : ecrit[t];
   }
 
-  // testing only (doc: "Testing knobs"): ICEDEM_TEST_PERTURB_THRESHOLD="RANK REL"
-  // scales the thresholds on one MPI rank by (1 + REL), so the two copies of a
-  // beam across a rank boundary can disagree; ICEDEM_TEST_NO_REPAIR=1 turns the
-  // agreement repair off.  Neither is meant for production runs.
   repair_off = false;
+#ifdef ICEDEM_TEST_KNOBS
+  // a test build only (cmake -DICEDEM_TEST_KNOBS=ON; doc: "Testing knobs"):
+  // ICEDEM_TEST_PERTURB_THRESHOLD="RANK REL" scales the thresholds on one MPI
+  // rank by (1 + REL), so the two copies of a beam across a rank boundary can
+  // disagree; ICEDEM_TEST_NO_REPAIR=1 turns the agreement repair off
   if (const char *s = getenv("ICEDEM_TEST_NO_REPAIR")) repair_off = (atoi(s) != 0);
   if (const char *s = getenv("ICEDEM_TEST_PERTURB_THRESHOLD")) {
     int rank = -1;
@@ -230,6 +231,7 @@ void BondIcedemBeam::init_style()
     if (sscanf(s, "%d %lg", &rank, &rel) == 2 && rank == comm->me && crit != ICEDEM::MEASURE_NONE)
       for (int t = 1; t <= atom->nbondtypes; t++) threshold[t] *= 1.0 + rel;
   }
+#endif
 
   history = ensure_history();
 

@@ -185,14 +185,16 @@ void FixIcedemCreep::init()
   bond = dynamic_cast<BondIcedemBeam *>(force->bond);
   history = FixIcedemBeamHistory::get(lmp, false);
   if (!bond || !history) error->all(FLERR, "fix icedem/creep: beam history of icedem/beam not found");
-  // testing only (doc: fix icedem/creep, "Testing knob"): ICEDEM_TEST_ENERGY_CACHE=off
-  // evaluates every beam here instead of taking the bond style's energies of
-  // the step, =double doubles the taken ones (the suite shows it is used)
   cache_mode = 0;
+#ifdef ICEDEM_TEST_KNOBS
+  // a test build only (cmake -DICEDEM_TEST_KNOBS=ON; doc: "Testing knob"):
+  // ICEDEM_TEST_ENERGY_CACHE=off evaluates every beam here instead of taking
+  // the bond style's energies of the step, =double doubles the taken ones
   if (const char *e = getenv("ICEDEM_TEST_ENERGY_CACHE")) {
     if (strcmp(e, "off") == 0) cache_mode = 1;
     else if (strcmp(e, "double") == 0) cache_mode = 2;
   }
+#endif
   if (btype > atom->nbondtypes)
     error->all(FLERR, "fix icedem/creep: btype {} is not a bond type", btype);
   if (do_break && eref <= 0.0) {

@@ -243,11 +243,13 @@ def test_events_one_and_two_ranks(lattice):
 
 # ---- 3. rank agreement (repair) --------------------------------------------------
 
-def test_repair_keeps_both_copies_in_agreement(lattice, monkeypatch):
-    """The thresholds of rank 1 are raised by 30 % (testing knob), so the two copies of
-    a beam across the rank boundary disagree.  Without the repair beams survive on one
-    atom only (num_bond sum != 2 nbonds); with it every beam is on both atoms or none."""
+def test_repair_keeps_both_copies_in_agreement(lattice, monkeypatch, knobs_plugin_dir):
+    """The thresholds of rank 1 are raised by 30 % (testing knob of a test build of the
+    plugin), so the two copies of a beam across the rank boundary disagree.  Without the
+    repair beams survive on one atom only (num_bond sum != 2 nbonds); with it every beam
+    is on both atoms or none."""
     d, n0 = lattice
+    monkeypatch.setenv("ICEDEM_PLUGIN_DIR", knobs_plugin_dir)
     monkeypatch.setenv("ICEDEM_TEST_PERTURB_THRESHOLD", "1 0.3")
     res = {}
     for repair in (False, True):

@@ -420,7 +420,7 @@ def test_stress_criterion_needs_the_energy_keyword(tmp_path):
     assert "reference energy must be > 0" in (lammps_error(out) or "")
 
 
-def test_energies_from_the_bond_style_change_nothing(tmp_path, monkeypatch):
+def test_energies_from_the_bond_style_change_nothing(tmp_path, monkeypatch, knobs_plugin_dir):
     """The fix takes the beam energies that bond icedem/beam computed in the
     step's force evaluation instead of evaluating every beam again.  Same
     positions, same arithmetic: breaks and creations must be identical to a
@@ -430,6 +430,7 @@ def test_energies_from_the_bond_style_change_nothing(tmp_path, monkeypatch):
     write_lattice(tmp_path / "data.lat", 20, 20, periodic=True, seed=11, vscale=0.15,
                   wscale=0.6)
     res = {}
+    monkeypatch.setenv("ICEDEM_PLUGIN_DIR", knobs_plugin_dir)    # a test build of the plugin
     for mode in ("", "off", "double"):
         monkeypatch.setenv("ICEDEM_TEST_ENERGY_CACHE", mode)
         wd = tmp_path / f"mode_{mode or 'cache'}"
