@@ -1,6 +1,6 @@
 """Command-line interface: ``icedem --help``.
 
-Commands: plugin, moduli, fragments, plot, animate, profile.  Errors in the input (missing
+Commands: plugin, moduli, material, fragments, plot, animate, profile.  Errors in the input (missing
 files or columns, bad values) print ``icedem <command>: error: ...`` and exit
 with status 2, without a traceback.
 """
@@ -49,6 +49,34 @@ def _cmd_moduli(args):
     print(f"lambda = {lam:.10g}")
     if args.rho_area is not None:
         print(f"c_p = {moduli.p_wave_speed(Y, nu, args.rho_area):.10g}")
+    return 0
+
+
+def _cmd_material(args):
+    import json
+
+    from .material import make_card
+
+    T = args.T
+    if args.T_celsius is not None:
+        if T is not None:
+            raise UserError("give --T or --T-celsius, not both")
+        T = args.T_celsius + 273.15
+    card = make_card(args.lattice, Y=args.Y, nu=args.nu, rho=args.rho,
+                     tensile_strength=args.tensile_strength, n=args.n, A=args.A, T=T,
+                     damping=args.damping, acceleration=args.acceleration,
+                     safety=args.safety, stiffness=args.stiffness,
+                     strength_factor=args.strength_factor)
+    card.write_include(args.out, seed=args.seed, creep=not args.no_creep)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(card.to_dict(), f, indent=2)
+    print(f"wrote {args.out}: ks = {card.ks:.6g} kb = {card.kb:.6g} ({card.stiffness_method})")
+    print(f"break stress {card.break_threshold:.6g} Pa; dt = {card.dt:.6g} s "
+          f"(= {card.safety:g} x {card.dt_crit:.6g}); creep nu0 = {card.nu0:.6g} /s, "
+          f"RATE = {card.create_rate:.6g} /s, N = {card.check_every}")
+    for note in card.notes:
+        print(f"note: {note}")
     return 0
 
 
@@ -189,6 +217,40 @@ def build_parser():
     sp.add_argument("--rho-area", type=float, dest="rho_area",
                     help="mass per unit area: also print the P-wave speed")
     sp.set_defaults(func=_cmd_moduli)
+
+    sp = sub.add_parser(
+        "material", help="material card: ice properties -> model parameters of a lattice",
+        description="Turn Young's modulus, Poisson ratio, density, tensile strength, Glen n "
+        "and A (or a temperature), a damping fraction and a creep time-acceleration factor "
+        "into the bond, contact, break, creep and time-step settings of a bpm/sphere lattice, "
+        "written as a LAMMPS include file (doc/material.md).")
+    sp.add_argument("lattice", help="bpm/sphere data file with discs and beams")
+    sp.add_argument("--Y", type=float, required=True, help="2D Young's modulus (Pa)")
+    sp.add_argument("--nu", type=float, required=True, help="2D Poisson ratio (-1 < nu <= 1/3)")
+    sp.add_argument("--rho", type=float, default=917.0, help="density (kg/m^3, default 917)")
+    sp.add_argument("--tensile-strength", dest="tensile_strength", type=float, required=True,
+                    help="tensile strength (Pa)")
+    sp.add_argument("--n", type=float, default=3.0, help="Glen exponent (default 3)")
+    sp.add_argument("--A", type=float, help="Glen rate factor (Pa^-n s^-1)")
+    sp.add_argument("--T", type=float, help="temperature (K): A(T) of Cuffey & Paterson 2010")
+    sp.add_argument("--T-celsius", dest="T_celsius", type=float, help="temperature (deg C)")
+    sp.add_argument("--damping", type=float, default=0.1,
+                    help="fraction of critical damping (default 0.1)")
+    sp.add_argument("--acceleration", type=float, default=1.0,
+                    help="creep time-acceleration factor: multiplies the viscous rates only "
+                    "(default 1)")
+    sp.add_argument("--safety", type=float, default=0.5,
+                    help="time step = safety x critical step (default 0.5)")
+    sp.add_argument("--stiffness", default="auto", choices=("auto", "linear", "eq8"),
+                    help="ks, kb from the lattice's linear moduli (periodic lattices) or Eq. 8")
+    sp.add_argument("--strength-factor", dest="strength_factor", type=float, default=1.0,
+                    help="multiplies the mean-field break threshold (default 1)")
+    sp.add_argument("--seed", type=int, default=4711, help="seed of fix icedem/creep")
+    sp.add_argument("--no-creep", dest="no_creep", action="store_true",
+                    help="write the fix icedem/creep line as a comment")
+    sp.add_argument("-o", "--out", default="material.in", help="include file (material.in)")
+    sp.add_argument("--json", help="also write all inputs and outputs as JSON")
+    sp.set_defaults(func=_cmd_material)
 
     sp = sub.add_parser(
         "fragments", help="fragment sizes and power-law fit of one dump frame",
