@@ -94,10 +94,11 @@ def test_card_timestep_stable(lattice, card, tmp_path):
 
 
 def test_timestep_above_critical_blows_up(lattice, card, tmp_path):
-    """Counter-check: the same run at 2.5 dt_crit is unstable (the check can fail)."""
+    """Counter-check: the same run at 2 dt_crit is unstable (the check can fail: measured, the
+    energy grows 10^4-fold and beams break)."""
     card.write_include(tmp_path / "material.in")
     (tmp_path / "data.lat").write_text(lattice[1].read_text())
-    rc, out = run_lmp(_stability_deck(dt=2.5 * card.dt_crit, nsteps=1000), tmp_path,
+    rc, out = run_lmp(_stability_deck(dt=2.0 * card.dt_crit, nsteps=1000), tmp_path,
                       check=False)
     if rc == 0:
         names, t = thermo(out)[1]
