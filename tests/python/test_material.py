@@ -258,3 +258,23 @@ def test_cli(lattice, tmp_path, capsys):
                    "--tensile-strength", "1e6", "--A", "1e-24"])
     err = capsys.readouterr().err
     assert rc == 2 and "1/3" in err and len(err.strip().splitlines()) == 1
+
+
+def test_non_periodic_lattice_gets_eq8_and_runs(tmp_path):
+    """A lattice with free edges (the glacier case): Eq. 8 with a note, the
+    include file runs in LAMMPS (creep fix included)."""
+    from lattice_gen import write_lattice
+    write_lattice(tmp_path / "data.lat", 10, 8)
+    c = M.make_card(tmp_path / "data.lat", Y=Y0, nu=0.25, rho=RHO, tensile_strength=SIG_T,
+                    T=253.15, acceleration=1e6)
+    assert c.periodic == (False, False) and c.stiffness_method.startswith("Eq. 8")
+    assert c.notes
+    c.write_include(tmp_path / "material.in")
+    deck = deck_header(boundary="f f p") + """read_data data.lat
+include material.in
+fix 1 all icedem/nve
+thermo 50
+run 200
+"""
+    rc, out = run_lmp(deck, tmp_path)
+    assert rc == 0
