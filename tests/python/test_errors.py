@@ -146,13 +146,12 @@ def test_error_message_two_ranks(tmp_path, datadir, name):
     assert len(errs) == 1 and re.search(pattern, errs[0]), errs
 
 
-def test_comm_cutoff_long_beam_two_ranks_periodic(tmp_path):
-    """On 2 ranks with a periodic box the long beam's partner can be missing as a
-    ghost: still the ICEDEM message, not LAMMPS's "Bond atoms missing"."""
-    write_data(tmp_path / "data.long", [[1.0, 1.0], [5.5, 1.0]], [1.9, 1.9], bonds=[(1, 2)],
-               box=(0.0, 10.0, 0.0, 2.0))
-    deck = deck_header(cutoff=1.5) + f"""read_data data.long
-set group all density/disc 1.0
+def _one_beam_error(tmp_path, x, radius, boundary):
+    """Two discs and one beam in a 10 x 2 box, comm cutoff 1.5, run 0 on 2 ranks:
+    the ERROR lines (exactly one)."""
+    write_data(tmp_path / "data.one", x, radius, bonds=[(1, 2)], box=(0.0, 10.0, 0.0, 2.0))
+    deck = deck_header(cutoff=1.5, boundary=boundary) + """read_data data.one
+""" + f"""set group all density/disc 1.0
 pair_style zero 1.0
 pair_coeff * *
 bond_style icedem/beam
@@ -164,12 +163,19 @@ run 0
     assert rc != 0
     errs = re.findall(r"^ERROR.*$", out, re.M)
     assert len(errs) == 1, errs
+    assert "Bond atoms missing" not in out
+    return errs
+
+
+def test_comm_cutoff_long_beam_two_ranks_periodic(tmp_path):
+    """On 2 ranks with a periodic box the long beam's partner can be missing as a
+    ghost: still the ICEDEM message, not LAMMPS's "Bond atoms missing"."""
+    errs = _one_beam_error(tmp_path, [[1.0, 1.0], [5.5, 1.0]], [1.9, 1.9], "p p p")
     # the partner's nearest ghost image is 5.5 away: the advice covers it
     assert re.search(r"communication cutoff 1\.5 is shorter than the longest beam \(5\.5\)",
                      errs[0]), errs[0]
     need = float(re.search(r"use comm_modify cutoff (\S+)", errs[0]).group(1))
     assert need > 5.5
-    assert "Bond atoms missing" not in out
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
@@ -200,21 +206,7 @@ run 0
 def test_far_beam_partner_is_named(tmp_path):
     """On 2 ranks in a fixed box, a beam longer than the ghost cutoff: its partner is
     not a ghost; the message names the beam, its length and a cutoff that covers it."""
-    write_data(tmp_path / "data.far", [[1.0, 1.0], [8.0, 1.0]], [0.5, 0.5], bonds=[(1, 2)],
-               box=(0.0, 10.0, 0.0, 2.0))
-    deck = deck_header(cutoff=1.5, boundary="f f p") + f"""read_data data.far
-set group all density/disc 1.0
-pair_style zero 1.0
-pair_coeff * *
-bond_style icedem/beam
-bond_coeff {GOOD_COEFF}
-fix 1 all icedem/nve
-run 0
-"""
-    rc, out = run_lmp(deck, tmp_path, nprocs=2, check=False, timeout=60)
-    assert rc != 0
-    errs = re.findall(r"^ERROR.*$", out, re.M)
-    assert len(errs) == 1, errs
+    errs = _one_beam_error(tmp_path, [[1.0, 1.0], [8.0, 1.0]], [0.5, 0.5], "f f p")
     assert re.search(r"the beam between atoms 1 and 2 is 7 long, beyond the communication "
                      r"cutoff 1\.5", errs[0]), errs[0]
     need = float(re.search(r"use comm_modify cutoff (\S+)", errs[0]).group(1))
