@@ -484,7 +484,6 @@ bigint FixIcedemCreep::create_beams()
   neighbor->build_one(list);
 
   double **x = atom->x;
-  double **quat = atom->quat;
   const double *radius = atom->radius;
   const tagint *tag = atom->tag;
   const int *mask = atom->mask;
