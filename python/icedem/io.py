@@ -25,6 +25,11 @@
 * ``read_break_events``: the break-event table written by
   ``compute icedem/breaks`` through ``dump local`` (columns
   ``step id1 id2 x y energy mode``), all frames concatenated.
+* ``read_log``: a LAMMPS log or screen output: thermo blocks
+  (``read_thermo``), "Loop time of" lines (``loop_times``), the CPU use and
+  ERROR/WARNING lines (``lammps.formats.LogFile`` of the wheel reads only
+  files, records no loop time, drops a run cut off by an error and rows
+  holding nan).
 * ``read_beams``: a ``dump local`` of beams (``compute property/local batom1
   batom2`` and ``compute bond/local engpot force b1 b2 b3 b4``).
 
@@ -47,7 +52,8 @@ if TYPE_CHECKING:
     import MDAnalysis as mda
 
 __all__ = ["ColumnError", "DumpFrame", "iter_dump", "read_dump", "read_thermo", "universe",
-           "read_dump_local", "read_break_events", "read_beams",
+           "read_dump_local", "read_break_events", "read_beams", "read_log", "loop_times",
+           "LammpsLog", "LoopTime",
            "BREAK_EVENT_COLUMNS", "BEAM_COLUMNS"]
 
 #: column names of the break-event table of compute icedem/breaks, in order
@@ -512,3 +518,113 @@ def read_thermo(text: str) -> list[tuple[list[str], np.ndarray]]:
         else:
             k += 1
     return blocks
+
+
+@dataclass
+class LoopTime:
+    """One "Loop time of T on P procs for S steps with N atoms" line."""
+
+    seconds: float
+    procs: int
+    steps: int
+    atoms: int
+
+
+@dataclass
+class LammpsLog:
+    """What ``read_log`` returns.
+
+    Attributes
+    ----------
+    thermo : list of (list of str, numpy.ndarray)
+        The thermo blocks, as ``read_thermo``.
+    loops : list of LoopTime
+        The "Loop time" lines in order.
+    cpu_use : list of float
+        The "NN.N% CPU use" percentages in order.
+    errors, warnings : list of str
+        The ERROR and WARNING lines.
+    text : str
+        The whole text.
+    """
+
+    thermo: list
+    loops: list
+    cpu_use: list
+    errors: list
+    warnings: list
+    text: str = field(repr=False, default="")
+
+    @property
+    def loop_time(self) -> float:
+        """Seconds of the last run loop (nan without any)."""
+        return self.loops[-1].seconds if self.loops else float("nan")
+
+    @property
+    def total_loop_time(self) -> float:
+        """Seconds of all run loops together."""
+        return float(sum(lp.seconds for lp in self.loops))
+
+    @property
+    def total_steps(self) -> int:
+        """Steps of all run loops together."""
+        return int(sum(lp.steps for lp in self.loops))
+
+    def last(self) -> dict:
+        """The last thermo block as a dict column -> array."""
+        if not self.thermo:
+            raise ValueError("read_log: no thermo block in the output")
+        cols, a = self.thermo[-1]
+        return {c: a[:, i] for i, c in enumerate(cols)}
+
+
+_LOOP_RE = None
+
+
+def loop_times(text: str) -> list[LoopTime]:
+    """The "Loop time of" lines of a LAMMPS output or log.
+
+    Parameters
+    ----------
+    text : str
+        Output or log text.
+
+    Returns
+    -------
+    list of LoopTime
+        seconds, procs, steps, atoms per run, in order.
+    """
+    import re
+    global _LOOP_RE
+    if _LOOP_RE is None:
+        _LOOP_RE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with "
+                              r"(\d+) atoms", re.M)
+    return [LoopTime(float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4)))
+            for m in _LOOP_RE.finditer(text)]
+
+
+def read_log(source: str | os.PathLike) -> LammpsLog:
+    """Read a LAMMPS log or screen output.
+
+    Parameters
+    ----------
+    source : str or os.PathLike
+        The text itself, or a path (a ``pathlib.Path``, or a str without a
+        newline naming a file).
+
+    Returns
+    -------
+    LammpsLog
+        Thermo blocks, loop times, CPU use and ERROR/WARNING lines.
+    """
+    import re
+    if isinstance(source, os.PathLike) or ("\n" not in source and os.path.isfile(source)):
+        _check_file(source)
+        with open(source) as fh:
+            text = fh.read()
+    else:
+        text = source
+    return LammpsLog(thermo=read_thermo(text), loops=loop_times(text),
+                     cpu_use=[float(v) for v in re.findall(r"([0-9.]+)% CPU use", text)],
+                     errors=re.findall(r"^ERROR.*$", text, re.M),
+                     warnings=re.findall(r"^WARNING.*$", text, re.M), text=text)

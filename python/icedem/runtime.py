@@ -5,6 +5,10 @@ ICEDEM plugin available.  The PyPI ``lammps`` wheel links MPICH from the
 ``mpich`` wheel, which is not on the loader path of a plain Python process;
 this module loads it first (the ``lmp`` wrapper does the same with
 LD_LIBRARY_PATH).
+
+``run_deck(deck, workdir, nprocs=..., inprocess=...)`` is the one way the
+package, the examples, the benchmarks and the tests run a deck: in this
+process, or as ``lmp`` (under ``mpirun -np N`` for N > 1).
 """
 
 import ctypes
@@ -82,3 +86,141 @@ def mpirun_command():
     if not found:
         raise FileNotFoundError("mpirun not found: pip install mpich")
     return found
+
+
+# ---------------------------------------------------------------------------
+# the one runner
+# ---------------------------------------------------------------------------
+
+class RunResult:
+    """What ``run_deck`` returns.
+
+    Attributes
+    ----------
+    returncode : int
+        Exit status of lmp (0 in process unless LAMMPS raised).
+    output : str
+        Screen output (subprocess: stdout + stderr) or, in process, the log text.
+    workdir : pathlib.Path
+        Folder the deck ran in.
+    cmd : list of str
+        The command line (in process: the LAMMPS command-line arguments).
+    """
+
+    def __init__(self, returncode, output, workdir, cmd):
+        self.returncode = returncode
+        self.output = output
+        self.workdir = Path(workdir)
+        self.cmd = list(cmd)
+
+    @property
+    def log(self):
+        """The output parsed by ``icedem.io.read_log`` (thermo blocks, loop times)."""
+        from .io import read_log
+        return read_log(self.output)
+
+    def __iter__(self):
+        # ``rc, out = run_deck(...)`` like the old run_lmp helpers
+        return iter((self.returncode, self.output))
+
+    def __repr__(self):
+        return f"RunResult(returncode={self.returncode}, workdir={str(self.workdir)!r})"
+
+
+def _var_args(variables):
+    out = []
+    for k, v in (variables or {}).items():
+        out += ["-var", str(k)] + ([str(x) for x in v] if isinstance(v, (list, tuple))
+                                  else [str(v)])
+    return out
+
+
+def run_deck(deck, workdir=".", *, nprocs=1, inprocess=False, name="in.icedem", log=None,
+             variables=None, timeout=600, check=True, args=(), env=None):
+    """Run a LAMMPS deck with ICEDEM: in process, or as ``lmp`` (serial or under mpirun).
+
+    Parameters
+    ----------
+    deck : str or os.PathLike
+        Deck text (written to ``workdir/name``), or the path of an existing deck
+        file (a ``pathlib.Path``, or a str without a newline that names a file).
+    workdir : str or os.PathLike, optional
+        Folder to run in (created if missing); data files are read relative to it.
+    nprocs : int, optional
+        MPI ranks (``mpirun -np nprocs lmp ...`` when > 1; subprocess only).
+    inprocess : bool, optional
+        Run in this Python process through ``icedem.runtime.lammps()``
+        (one rank; the output is the log file's text).
+    name : str, optional
+        File name of the written deck.
+    log : str, optional
+        LAMMPS log file (``-log``; ``"none"``: no log).  Default: lmp's own
+        (``log.lammps`` in ``workdir``).  A subprocess returns the screen
+        output, an in-process run the log text.
+    variables : dict, optional
+        ``-var NAME VALUE`` index variables (a list/tuple value gives several words).
+    timeout : float, optional
+        Seconds before a subprocess is killed.
+    check : bool, optional
+        Raise ``RuntimeError`` (with the output's tail) if the run fails.
+    args : sequence of str, optional
+        Further lmp command-line arguments.
+    env : dict, optional
+        Environment of the subprocess (default: this one with OMP_NUM_THREADS=1).
+
+    Returns
+    -------
+    RunResult
+        ``returncode``, ``output``, ``workdir``, ``cmd`` and ``log`` (parsed);
+        unpacks as ``rc, output``.
+
+    Raises
+    ------
+    RuntimeError
+        With ``check`` when lmp exits non-zero or LAMMPS raises in process.
+    ValueError
+        For ``inprocess`` with ``nprocs > 1``.
+    """
+    import subprocess
+
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    if isinstance(deck, os.PathLike) or ("\n" not in deck and Path(deck).is_file()):
+        path = Path(deck).resolve()
+    else:
+        path = (workdir / name).resolve()
+        path.write_text(deck)
+    extra = _var_args(variables) + [str(a) for a in args]
+    if inprocess:
+        if nprocs != 1:
+            raise ValueError("run_deck: an in-process run has one rank; use inprocess=False")
+        logname = log or "log.lammps"
+        cmdargs = ["-log", logname, "-screen", "none", "-nocite"] + extra
+        cwd = os.getcwd()
+        rc, err = 0, ""
+        os.chdir(workdir)
+        try:
+            lmp = lammps(cmdargs=cmdargs)
+            try:
+                lmp.file(str(path))
+            except Exception as e:  # LAMMPS errors are exceptions of the Python module
+                rc, err = 1, f"ERROR: {e}\n"
+            finally:
+                lmp.close()
+        finally:
+            os.chdir(cwd)
+        logpath = workdir / logname
+        out = (logpath.read_text() if logname != "none" and logpath.exists() else "") + err
+        res = RunResult(rc, out, workdir, cmdargs)
+    else:
+        cmd = [lmp_command(), "-in", str(path), "-nocite"] + (["-log", log] if log else []) + extra
+        if nprocs > 1:
+            cmd = [mpirun_command(), "-np", str(nprocs)] + cmd
+        if env is None:
+            env = dict(os.environ, OMP_NUM_THREADS="1")
+        p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
+                           env=env)
+        res = RunResult(p.returncode, p.stdout + p.stderr, workdir, cmd)
+    if check and res.returncode != 0:
+        raise RuntimeError(f"lmp failed in {workdir} (rc={res.returncode}):\n{res.output[-4000:]}")
+    return res

@@ -1,79 +1,46 @@
 """Shared helpers of the ICEDEM test suite.
 
-- write_data(): a bpm/sphere data file from numpy arrays (discs + beams)
-- deck_header(): the settings every ICEDEM deck needs (2d, newton on off, ...)
-- run_lmp(): run a deck with the lmp of this environment on N MPI ranks
+- write_data(): a bpm/sphere data file from numpy arrays (discs + beams),
+  a thin wrapper of icedem.scene.write_data (1-based bonds, checks relaxed)
+- deck_header(): icedem.scene.deck_header, the settings every ICEDEM deck
+  needs (2d, newton on off, ...)
+- run_lmp(): icedem.runtime.run_deck with the lmp of this environment on N
+  MPI ranks, returning (rc, output)
 - thermo(): parse thermo blocks of a LAMMPS log into numpy arrays
 - in-process LAMMPS: icedem.runtime.lammps()
 """
 
-import os
 import re
-import subprocess
-from pathlib import Path
 
 import numpy as np
 
 from icedem.io import read_thermo
-from icedem.runtime import lammps, lmp_command, mpirun_command  # noqa: F401
+from icedem.runtime import lammps, lmp_command, mpirun_command, run_deck  # noqa: F401
+from icedem.scene import deck_header  # noqa: F401
+from icedem.scene import write_data as _scene_write_data
 
 
 def write_data(path, x, radius, bonds=(), box=None, types=None, extra_bonds=4,
                extra_special=8, vel=None, quat_angle=None, bond_types=None, nbondtypes=1,
                density=1.0):
-    """Write a bpm/sphere data file.
+    """Write a bpm/sphere data file with ``icedem.scene.write_data``.
 
     x: (N, 2) positions; radius: (N,); bonds: iterable of (i, j) 1-based atom IDs.
     box: (xlo, xhi, ylo, yhi); default: 10 radii of margin around the discs.
-    vel: optional (N, 3) columns vx vy wz (omega z).  quat_angle: optional (N,)
-    disc rotation angles phi (quat = cos phi/2, 0, 0, sin phi/2).
+    vel: optional (N, 3) columns vx vy wz (omega z).  quat_angle is accepted
+    and ignored (set rotations in the deck: ``set_quat_angles``).
     The density column is the sphere density LAMMPS uses; set the disc mass in
     the deck with `set group all density/disc RHO`.
+    The tests build small, deliberately odd scenes (lone discs, overlapping
+    bonded pairs), so two scene guarantees are relaxed here: discs without
+    a beam and overlapping bonded pairs are allowed.
     """
-    x = np.asarray(x, float)
-    radius = np.asarray(radius, float)
-    n = len(x)
-    bonds = list(bonds)
-    if box is None:
-        m = 10 * radius.max()
-        box = (x[:, 0].min() - m, x[:, 0].max() + m, x[:, 1].min() - m, x[:, 1].max() + m)
-    box = [float(b) for b in box]
-    if types is None:
-        types = np.ones(n, int)
-    lines = ["ICEDEM test data", "", f"{n} atoms", f"{len(bonds)} bonds",
-             f"{int(np.max(types))} atom types", f"{nbondtypes} bond types",
-             f"{extra_bonds} extra bond per atom", f"{extra_special} extra special per atom", "",
-             f"{box[0]!r} {box[1]!r} xlo xhi", f"{box[2]!r} {box[3]!r} ylo yhi",
-             "-0.5 0.5 zlo zhi", "", "Atoms # bpm/sphere", ""]
-    for k in range(n):
-        lines.append(f"{k + 1} 1 {int(types[k])} {float(2 * radius[k])!r} {float(density)!r} "
-                     f"{float(x[k, 0])!r} {float(x[k, 1])!r} 0.0")
-    if vel is not None:
-        vel = np.asarray(vel, float)
-        lines += ["", "Velocities", ""]
-        for k in range(n):
-            lines.append(f"{k + 1} {float(vel[k, 0])!r} {float(vel[k, 1])!r} 0.0 0.0 0.0 "
-                         f"{float(vel[k, 2])!r}")
-    if bonds:
-        lines += ["", "Bonds", ""]
-        for b, (i, j) in enumerate(bonds):
-            t = 1 if bond_types is None else bond_types[b]
-            lines.append(f"{b + 1} {t} {i} {j}")
-    Path(path).write_text("\n".join(lines) + "\n")
+    b = np.asarray(list(bonds), np.int64).reshape(-1, 2) - 1
+    _scene_write_data(path, x, radius, b, box, types=types, density=density, vel=vel,
+                      bond_types=bond_types, nbondtypes=nbondtypes, extra_bonds=extra_bonds,
+                      extra_special=extra_special, title="ICEDEM test data",
+                      allow_isolated=True, max_overlap=None)
     return path
-
-
-def deck_header(boundary="p p p", cutoff=None, units="si"):
-    """Standard settings of an ICEDEM deck (before read_data)."""
-    cut = f" cutoff {cutoff}" if cutoff else ""
-    return f"""dimension 2
-units {units}
-atom_style bpm/sphere
-boundary {boundary}
-newton on off
-comm_modify vel yes{cut}
-special_bonds lj 0 1 1 coul 1 1 1
-"""
 
 
 def ramp_deck(style, threshold, ks, kb, v=0.01, dt=0.01, nsteps=400, fmt="%.15g",
@@ -128,22 +95,11 @@ def set_quat_angles(phi):
 
 
 def run_lmp(deck, workdir, nprocs=1, check=True, name="in.test", timeout=600):
-    """Run a deck (text) in workdir with lmp on nprocs ranks; return (rc, output)."""
-    workdir = Path(workdir)
-    workdir.mkdir(parents=True, exist_ok=True)
-    (workdir / name).write_text(deck)
-    cmd = [lmp_command(), "-in", name, "-nocite"]
-    if nprocs > 1:
-        cmd = [mpirun_command(), "-np", str(nprocs)] + cmd
-    env = dict(os.environ)
-    env.pop("OMP_NUM_THREADS", None)
-    env["OMP_NUM_THREADS"] = "1"
-    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
-                       env=env)
-    out = p.stdout + p.stderr
-    if check and p.returncode != 0:
-        raise RuntimeError(f"lmp failed (rc={p.returncode}):\n{out[-4000:]}")
-    return p.returncode, out
+    """Run a deck (text) in workdir with lmp on nprocs ranks; return (rc, output).
+
+    ``icedem.runtime.run_deck`` as a subprocess."""
+    r = run_deck(deck, workdir, nprocs=nprocs, check=check, name=name, timeout=timeout)
+    return r.returncode, r.output
 
 
 def lammps_error(output):

@@ -1,0 +1,773 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Scenes: disc lattices, geometry cuts, beams and the one bpm/sphere writer.
+
+A scene is a set of 2D discs (centres ``x`` (N, 2), radii ``r`` (N,)) and
+the beams that join them (``beams`` (M, 2), 0-based indices into ``x``;
+the data file gets atom IDs = index + 1).  This module holds the pieces
+that the example generators, the benchmarks and the tests share:
+
+- lattice builders: ``triangular_sites`` (+ ``jitter_square`` /
+  ``jitter_disc``), ``jittered_triangular``, ``random_packing``;
+- radii: ``radii_half_nearest``, ``radii_grow``;
+- geometry cuts (masks of the discs to keep): ``cut_rectangle``,
+  ``cut_notch``, ``cut_glacier`` (surface and bed profiles);
+- joining: ``join_beams`` (Delaunay + C rule, Eq. 7, from
+  ``icedem.lattice.delaunay_beams``), ``join_within`` (distance rule);
+- boundary groups: ``edge_groups``, ``profile_groups``;
+- guarantees: ``check_scene`` (no disc without a beam, boundary rows bonded
+  like the interior, no overlapping bonded pair), run by ``write_data`` on
+  every file it writes;
+- ``write_data`` (atom_style bpm/sphere) and ``deck_header``.
+
+Join the beams over the final cut (cut first, then ``join_beams``): the
+Delaunay rule then bonds the discs of a cut face to each other and to the
+ice behind them like interior discs.  Discs touching a wall (bed, back
+wall) must not get radii clipped far below their neighbours', or the C
+rule no longer bonds them; ``check_scene`` catches both defects.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Callable, Iterable, Mapping, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .lattice import delaunay_beams
+
+__all__ = ["SceneError", "triangular_sites", "jitter_square", "jitter_disc",
+           "jittered_triangular", "random_packing", "radii_half_nearest", "radii_grow",
+           "cut_rectangle", "cut_notch", "cut_glacier", "join_beams", "join_within",
+           "edge_groups", "profile_groups", "check_scene", "write_data", "deck_header",
+           "MIN_BOUNDARY_RATIO", "MAX_OVERLAP"]
+
+#: a boundary row of a triangular lattice keeps 4 of the 6 interior neighbours
+#: (ratio 2/3); a boundary group whose mean coordination is below this
+#: fraction of the interior mean is under-bonded
+MIN_BOUNDARY_RATIO = 0.6
+#: largest allowed overlap of a bonded pair, (r1 + r2 - d) / (r1 + r2)
+MAX_OVERLAP = 1e-6
+
+SQRT3_2 = np.sqrt(3.0) / 2.0
+
+
+class SceneError(ValueError):
+    """A scene breaks one of the guarantees of ``check_scene``."""
+
+
+# ---------------------------------------------------------------------------
+# lattice builders
+# ---------------------------------------------------------------------------
+
+def triangular_sites(nx: int, ny: int, a: float = 1.0, offset: Sequence[float] = (0.0, 0.0),
+                     order: str = "rows") -> np.ndarray:
+    """Sites of a triangular lattice with horizontal rows.
+
+    Site (i, j) is at ``(a (i + (j % 2) / 2) + offset[0], a sqrt(3)/2 j + offset[1])``
+    (odd rows shifted by a/2).
+
+    Parameters
+    ----------
+    nx, ny : int
+        Sites per row and number of rows.
+    a : float, optional
+        Lattice spacing.
+    offset : sequence of float, optional
+        Position of site (0, 0).
+    order : {"rows", "columns"}, optional
+        ``"rows"``: index k = j nx + i (row by row); ``"columns"``: k = i ny + j.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nx ny, 2) site positions.
+    """
+    if order == "rows":
+        j, i = np.divmod(np.arange(nx * ny), nx)
+    elif order == "columns":
+        i, j = np.divmod(np.arange(nx * ny), ny)
+    else:
+        raise ValueError(f"triangular_sites: order must be 'rows' or 'columns', not {order!r}")
+    h = a * SQRT3_2
+    return np.column_stack([a * (i + 0.5 * (j % 2)) + offset[0], h * j + offset[1]])
+
+
+def jitter_square(x: ArrayLike, amount: float, rng: np.random.Generator) -> np.ndarray:
+    """Move each site by a random vector uniform in the square [-amount, amount]^2.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) sites.
+    amount : float
+        Half width of the square (length units).
+    rng : numpy.random.Generator
+        Random generator (one ``uniform`` draw of shape (N, 2)).
+
+    Returns
+    -------
+    numpy.ndarray
+        The moved sites.
+    """
+    x = np.asarray(x, float)
+    return x + rng.uniform(-amount, amount, x.shape)
+
+
+def jitter_disc(x: ArrayLike, amount: float, rng: np.random.Generator) -> np.ndarray:
+    """Move each site by a random vector uniform in a disc of radius ``amount``.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) sites.
+    amount : float
+        Radius of the disc (length units).
+    rng : numpy.random.Generator
+        Random generator (draws the N angles, then the N radii).
+
+    Returns
+    -------
+    numpy.ndarray
+        The moved sites.
+    """
+    x = np.asarray(x, float)
+    phi = rng.uniform(0, 2 * np.pi, len(x))
+    rr = amount * np.sqrt(rng.uniform(0, 1, len(x)))
+    return x + np.column_stack([rr * np.cos(phi), rr * np.sin(phi)])
+
+
+def jittered_triangular(mask: Callable[[np.ndarray, np.ndarray], np.ndarray],
+                        extent: Sequence[float], a: float = 1.0, jitter: float = 0.15,
+                        seed: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Jittered triangular lattice over a region, radii half the nearest distance.
+
+    Sites of spacing ``a`` cover ``extent`` (with one site of margin), each is
+    moved uniformly in a disc of radius ``jitter * a`` (``jitter_disc``), and
+    the discs where ``mask(x, y)`` is true are kept.  Radii: half the distance
+    to the nearest other centre (no two discs overlap, each touches one).
+
+    Parameters
+    ----------
+    mask : callable
+        ``mask(x, y) -> bool array``: the region (applied after the jitter).
+    extent : sequence of float
+        (xlo, xhi, ylo, yhi) the sites must cover.
+    a : float, optional
+        Lattice spacing.
+    jitter : float, optional
+        Jitter radius as a fraction of ``a``.
+    seed : int, optional
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    x : numpy.ndarray
+        (N, 2) disc centres.
+    r : numpy.ndarray
+        (N,) radii.
+    """
+    rng = np.random.default_rng(seed)
+    h = a * SQRT3_2
+    xlo, xhi, ylo, yhi = extent
+    js = np.arange(int(np.floor(ylo / h)) - 1, int(np.ceil(yhi / h)) + 2)
+    pts = []
+    for j in js:
+        xs = np.arange(np.floor(xlo / a) - 1, np.ceil(xhi / a) + 2) * a + 0.5 * a * (j % 2)
+        pts.append(np.column_stack([xs, np.full(len(xs), j * h)]))
+    x = jitter_disc(np.vstack(pts), jitter * a, rng)
+    x = x[mask(x[:, 0], x[:, 1])]
+    return x, radii_half_nearest(x)
+
+
+def random_packing(n: int, dmin: float = 0.5, dmax: float = 2.0, phi: float = 0.84,
+                   aspect: float = 1.0, seed: int = 1, steps: int = 3000
+                   ) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float, float]]:
+    """A relaxed random packing of ``n`` discs in a periodic box.
+
+    Wraps ``icedem.lattice.random_disc_packing`` (diameters uniform in
+    [dmin, dmax], packing fraction ``phi``, overlaps relaxed by gradient
+    descent).
+
+    Parameters
+    ----------
+    n : int
+        Number of discs.
+    dmin, dmax : float, optional
+        Diameter range.
+    phi : float, optional
+        Packing fraction.
+    aspect : float, optional
+        Box aspect ratio Lx / Ly.
+    seed : int, optional
+        Random seed.
+    steps : int, optional
+        Relaxation steps.
+
+    Returns
+    -------
+    x : numpy.ndarray
+        (n, 2) centres (in the box).
+    r : numpy.ndarray
+        (n,) radii.
+    box : tuple of float
+        (0, Lx, 0, Ly).
+    """
+    from .lattice import random_disc_packing
+
+    return random_disc_packing(n, dmin, dmax, phi, aspect, seed, steps)
+
+
+# ---------------------------------------------------------------------------
+# radii
+# ---------------------------------------------------------------------------
+
+def radii_half_nearest(x: ArrayLike) -> np.ndarray:
+    """Radii equal to half the distance to the nearest other centre.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres (N >= 2).
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) radii; no two discs overlap.
+    """
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(x, float)
+    d, _ = cKDTree(x).query(x, k=2)
+    return 0.5 * d[:, 1]
+
+
+def radii_grow(x: ArrayLike, rng: np.random.Generator, wall: ArrayLike | None = None,
+               sweeps: int = 6, k: int = 9, shrink: float = 0.999999) -> np.ndarray:
+    """Polydisperse radii: each disc grows until it touches its closest neighbour.
+
+    Start at half the nearest-neighbour distance (capped by ``wall``), then
+    ``sweeps`` times, in a random order, set ``r_i = max(r_i, min(min_j (d_ij - r_j),
+    wall_i))`` over the ``k - 1`` nearest neighbours.  No two discs overlap and
+    no disc crosses a wall; most touch two or more neighbours.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    rng : numpy.random.Generator
+        Draws the order of each sweep (``rng.permutation``).
+    wall : array_like, optional
+        (N,) largest radius a wall allows each disc (its distance to the wall).
+    sweeps : int, optional
+        Number of growth sweeps.
+    k : int, optional
+        Neighbours considered (including the disc itself).
+    shrink : float, optional
+        Final factor on all radii (keeps touching discs a rounding error apart).
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) radii.
+    """
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(x, float)
+    d, nb = cKDTree(x).query(x, k=k)
+    wall = np.full(len(x), np.inf) if wall is None else np.asarray(wall, float)
+    r = np.minimum(0.5 * d[:, 1], wall)
+    for _ in range(sweeps):
+        for i in rng.permutation(len(x)):
+            r[i] = max(r[i], min(float(np.min(d[i, 1:] - r[nb[i, 1:]])), wall[i]))
+    return r * shrink
+
+
+# ---------------------------------------------------------------------------
+# geometry cuts (masks of the discs to keep)
+# ---------------------------------------------------------------------------
+
+def cut_rectangle(x: ArrayLike, xlo: float, xhi: float, ylo: float, yhi: float) -> np.ndarray:
+    """Mask of the centres inside the closed rectangle [xlo, xhi] x [ylo, yhi].
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    xlo, xhi, ylo, yhi : float
+        The rectangle.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) bool, True = keep.
+    """
+    x = np.asarray(x, float)
+    return (x[:, 0] >= xlo) & (x[:, 0] <= xhi) & (x[:, 1] >= ylo) & (x[:, 1] <= yhi)
+
+
+def cut_notch(x: ArrayLike, front: float, depth: float, y_centre: float, height: float
+              ) -> np.ndarray:
+    """Mask of the centres outside a rectangular notch cut into a front.
+
+    The notch removes the centres with ``x > front - depth`` and
+    ``|y - y_centre| < height / 2`` (a melt notch at the water line of a cliff
+    at ``x = front``).  ``depth <= 0`` or ``height <= 0`` keeps everything.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    front : float
+        x of the cliff.
+    depth, height : float
+        Notch depth (into the ice) and height.
+    y_centre : float
+        Height of the notch centre.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) bool, True = keep.
+    """
+    x = np.asarray(x, float)
+    if depth <= 0 or height <= 0:
+        return np.ones(len(x), bool)
+    return ~((x[:, 0] > front - depth) & (np.abs(x[:, 1] - y_centre) < height / 2))
+
+
+def _profile(p):
+    if callable(p):
+        return p
+    if np.isscalar(p):
+        return lambda u: np.full(np.shape(u), float(p))
+    pts = np.asarray(p, float)
+    return lambda u: np.interp(u, pts[:, 0], pts[:, 1])
+
+
+def cut_glacier(x: ArrayLike, surface, bed, front: float | None = None,
+                back: float | None = None, r: ArrayLike | None = None) -> np.ndarray:
+    """Mask of the centres inside a glacier between a bed and a surface profile.
+
+    Keeps ``bed(x) + r <= y <= surface(x) - r`` (with ``r = 0`` unless radii
+    are given, then the whole disc lies between the profiles) and
+    ``back <= x <= front`` where given.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    surface, bed : float, callable or array_like
+        Profiles y(x): a constant, a function of x, or (K, 2) points (x, y)
+        (linear interpolation, constant beyond the ends).
+    front, back : float, optional
+        x of the cliff and of the back end.
+    r : array_like, optional
+        (N,) radii: keep only discs wholly inside.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) bool, True = keep.
+    """
+    x = np.asarray(x, float)
+    rr = 0.0 if r is None else np.asarray(r, float)
+    s, b = _profile(surface), _profile(bed)
+    keep = (x[:, 1] - rr >= b(x[:, 0])) & (x[:, 1] + rr <= s(x[:, 0]))
+    if front is not None:
+        keep &= x[:, 0] + rr <= front
+    if back is not None:
+        keep &= x[:, 0] - rr >= back
+    return keep
+
+
+# ---------------------------------------------------------------------------
+# joining
+# ---------------------------------------------------------------------------
+
+def join_beams(x: ArrayLike, r: ArrayLike, C: float) -> np.ndarray:
+    """Beams by the Delaunay + C rule (Eq. 7): Delaunay edges with d <= C (r1 + r2).
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres of the final (cut) scene.
+    r : array_like
+        (N,) radii.
+    C : float
+        Beam rule factor (>= 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        (M, 2) 0-based pairs, i < j, lexicographic order.
+    """
+    return delaunay_beams(x, r, C).pairs
+
+
+def join_within(x: ArrayLike, dmax: float) -> np.ndarray:
+    """Beams between all pairs of centres closer than ``dmax`` (d < dmax).
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    dmax : float
+        Distance limit (strict).
+
+    Returns
+    -------
+    numpy.ndarray
+        (M, 2) 0-based pairs, i < j, lexicographic order.
+    """
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(x, float)
+    p = cKDTree(x).query_pairs(dmax, output_type="ndarray")
+    if len(p) == 0:
+        return np.zeros((0, 2), np.int64)
+    p = np.sort(p, axis=1)
+    d = np.hypot(*(x[p[:, 1]] - x[p[:, 0]]).T)
+    p = p[d < dmax]
+    return p[np.lexsort((p[:, 1], p[:, 0]))].astype(np.int64)
+
+
+# ---------------------------------------------------------------------------
+# boundary groups
+# ---------------------------------------------------------------------------
+
+def edge_groups(x: ArrayLike, width: float,
+                sides: Iterable[str] = ("bed", "surface", "front", "back")
+                ) -> dict[str, np.ndarray]:
+    """Discs within ``width`` of the extreme centres on each side.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    width : float
+        Width of a boundary row (about one lattice spacing).
+    sides : iterable of str, optional
+        Any of ``"bed"`` (lowest y), ``"surface"`` (highest y), ``"front"``
+        (highest x), ``"back"`` (lowest x).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Side -> (N,) bool mask.
+    """
+    x = np.asarray(x, float)
+    out = {}
+    for s in sides:
+        if s == "bed":
+            out[s] = x[:, 1] < x[:, 1].min() + width
+        elif s == "surface":
+            out[s] = x[:, 1] > x[:, 1].max() - width
+        elif s == "front":
+            out[s] = x[:, 0] > x[:, 0].max() - width
+        elif s == "back":
+            out[s] = x[:, 0] < x[:, 0].min() + width
+        else:
+            raise ValueError(f"edge_groups: unknown side {s!r}")
+    return out
+
+
+def profile_groups(x: ArrayLike, width: float, surface=None, bed=None,
+                   front: float | None = None) -> dict[str, np.ndarray]:
+    """Discs within ``width`` of a surface profile, a bed profile and a front.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    width : float
+        Width of a boundary row.
+    surface, bed : float, callable or array_like, optional
+        Profiles as in ``cut_glacier``.
+    front : float, optional
+        x of the cliff.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``"surface"``, ``"bed"``, ``"front"`` (those given) -> (N,) bool mask.
+    """
+    x = np.asarray(x, float)
+    out = {}
+    if bed is not None:
+        out["bed"] = x[:, 1] - _profile(bed)(x[:, 0]) < width
+    if surface is not None:
+        out["surface"] = _profile(surface)(x[:, 0]) - x[:, 1] < width
+    if front is not None:
+        out["front"] = x[:, 0] > front - width
+    return out
+
+
+# ---------------------------------------------------------------------------
+# guarantees
+# ---------------------------------------------------------------------------
+
+def _ids_text(idx, most=20):
+    idx = [int(i) + 1 for i in idx]
+    s = ", ".join(map(str, idx[:most]))
+    return s + (f", ... ({len(idx) - most} more)" if len(idx) > most else "")
+
+
+def check_scene(x: ArrayLike, r: ArrayLike, beams: ArrayLike, *,
+                allow_isolated: bool = False,
+                boundary: Mapping[str, ArrayLike] | None = None,
+                min_boundary_ratio: float = MIN_BOUNDARY_RATIO,
+                max_overlap: float | None = MAX_OVERLAP,
+                box: Sequence[float] | None = None,
+                periodic: Sequence[bool] = (False, False)) -> dict:
+    """Check the guarantees of a scene; raise ``SceneError`` on the first broken one.
+
+    1. Every beam joins two different discs, no beam twice.
+    2. No disc without a beam (unless ``allow_isolated``): the error names the
+       count and the atom IDs.
+    3. Each boundary group (e.g. bed, surface, front rows) is bonded like the
+       interior: its mean coordination is at least ``min_boundary_ratio``
+       times the mean coordination of the discs in no boundary group.
+    4. No bonded pair overlaps by more than ``max_overlap`` (r1 + r2)
+       (``None``: not checked); distances use the minimum image along the
+       ``periodic`` axes of ``box``.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    r : array_like
+        (N,) radii.
+    beams : array_like
+        (M, 2) 0-based pairs.
+    allow_isolated : bool, optional
+        Accept discs without a beam.
+    boundary : mapping of str to array_like, optional
+        Name -> (N,) bool mask or index array of a boundary group.
+    min_boundary_ratio : float, optional
+        Least mean coordination of a boundary group over the interior's.
+    max_overlap : float or None, optional
+        Largest relative overlap (r1 + r2 - d) / (r1 + r2) of a bonded pair.
+    box : sequence of float, optional
+        (xlo, xhi, ylo, yhi), needed with ``periodic``.
+    periodic : sequence of bool, optional
+        Periodic x, y.
+
+    Returns
+    -------
+    dict
+        ``n_atoms``, ``n_beams``, ``z`` (per disc), ``z_mean``, ``isolated``
+        (indices), ``z_interior`` and ``z_boundary`` (name -> mean, count).
+
+    Raises
+    ------
+    SceneError
+        When a guarantee does not hold.
+    """
+    x = np.asarray(x, float)[:, :2]
+    r = np.asarray(r, float)
+    n = len(x)
+    b = np.asarray(beams, np.int64).reshape(-1, 2)
+    if len(r) != n:
+        raise SceneError(f"{n} centres but {len(r)} radii")
+    if len(b):
+        if b.min() < 0 or b.max() >= n:
+            raise SceneError(f"a beam refers to a disc index outside 0..{n - 1}")
+        if np.any(b[:, 0] == b[:, 1]):
+            k = int(np.nonzero(b[:, 0] == b[:, 1])[0][0])
+            raise SceneError(f"beam {k + 1} joins disc {int(b[k, 0]) + 1} to itself")
+        s = np.sort(b, axis=1)
+        if len(np.unique(s, axis=0)) != len(s):
+            raise SceneError("a pair of discs is joined by two beams")
+    z = np.bincount(b.ravel(), minlength=n)[:n]
+    iso = np.nonzero(z == 0)[0]
+    if len(iso) and not allow_isolated:
+        raise SceneError(f"{len(iso)} of {n} discs have no beam (atom IDs {_ids_text(iso)}); "
+                         "pass allow_isolated=True if that is intended")
+    stats = {"n_atoms": n, "n_beams": len(b), "z": z,
+             "z_mean": float(z.mean()) if n else 0.0, "isolated": iso,
+             "z_interior": float("nan"), "z_boundary": {}}
+    if boundary:
+        masks = {}
+        for name, g in boundary.items():
+            g = np.asarray(g)
+            m = g.astype(bool) if g.dtype == bool else np.isin(np.arange(n), g)
+            masks[name] = m
+        inner = ~np.logical_or.reduce(list(masks.values()))
+        if inner.any():
+            zi = float(z[inner].mean())
+            stats["z_interior"] = zi
+            for name, m in masks.items():
+                if not m.any():
+                    continue
+                zb = float(z[m].mean())
+                stats["z_boundary"][name] = (zb, int(m.sum()))
+                if zb < min_boundary_ratio * zi:
+                    low = np.nonzero(m & (z <= 1))[0]
+                    raise SceneError(
+                        f"boundary {name!r} is under-bonded: mean coordination {zb:.2f} over "
+                        f"{int(m.sum())} discs against {zi:.2f} in the interior (ratio "
+                        f"{zb / zi:.2f} < {min_boundary_ratio}); {len(low)} of its discs have "
+                        f"0 or 1 beam (atom IDs {_ids_text(low)})")
+    if max_overlap is not None and len(b):
+        d = x[b[:, 1]] - x[b[:, 0]]
+        if any(periodic):
+            if box is None:
+                raise ValueError("check_scene: periodic needs the box")
+            L = np.array([box[1] - box[0], box[3] - box[2]], float)
+            for k in range(2):
+                if periodic[k]:
+                    d[:, k] -= L[k] * np.round(d[:, k] / L[k])
+        dist = np.hypot(d[:, 0], d[:, 1])
+        rs = r[b[:, 0]] + r[b[:, 1]]
+        ov = (rs - dist) / rs
+        bad = np.nonzero(ov > max_overlap)[0]
+        if len(bad):
+            k = bad[np.argmax(ov[bad])]
+            raise SceneError(f"{len(bad)} bonded pairs overlap by more than {max_overlap:g} "
+                             f"(r1 + r2); worst: atoms {int(b[k, 0]) + 1} and {int(b[k, 1]) + 1}, "
+                             f"overlap {ov[k]:.3g} (r1 + r2)")
+        stats["max_overlap"] = float(ov.max())
+    return stats
+
+
+# ---------------------------------------------------------------------------
+# the data-file writer and the deck header
+# ---------------------------------------------------------------------------
+
+def _fmt(v, spec):
+    return repr(float(v)) if spec == "r" else format(float(v), spec)
+
+
+def write_data(path: str | os.PathLike, x: ArrayLike, radius: ArrayLike,
+               beams: ArrayLike = (), box: Sequence[float] | None = None, *,
+               types: ArrayLike | None = None, ntypes: int | None = None,
+               density: float = 1.0, vel: ArrayLike | None = None,
+               bond_types: ArrayLike | None = None, nbondtypes: int = 1,
+               extra_bonds: int = 4, extra_special: int = 8,
+               title: str = "ICEDEM scene", tilt: bool = False,
+               fmt: str = "r", box_fmt: str = "r",
+               allow_isolated: bool = False,
+               boundary: Mapping[str, ArrayLike] | None = None,
+               min_boundary_ratio: float = MIN_BOUNDARY_RATIO,
+               max_overlap: float | None = MAX_OVERLAP,
+               periodic: Sequence[bool] = (False, False)) -> dict:
+    """Write a LAMMPS data file for atom_style bpm/sphere, after ``check_scene``.
+
+    Atom IDs are index + 1, molecule 1, z = 0.  Sections: Atoms
+    (``id mol type diameter density x y z``), Velocities (if ``vel``:
+    ``id vx vy 0 0 0 wz``) and Bonds (if any beam).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output file.
+    x : array_like
+        (N, 2) centres.
+    radius : array_like
+        (N,) radii.
+    beams : array_like, optional
+        (M, 2) 0-based pairs (written in the given order).
+    box : sequence of float, optional
+        (xlo, xhi, ylo, yhi); default: 10 radii of margin around the discs.
+    types : array_like, optional
+        (N,) atom types (default 1).
+    ntypes : int, optional
+        Number of atom types (default the largest type).
+    density : float, optional
+        The density column (set the disc mass in the deck with
+        ``set group all density/disc RHO``).
+    vel : array_like, optional
+        (N, 3) vx, vy, omega_z.
+    bond_types : array_like, optional
+        (M,) bond types (default 1).
+    nbondtypes : int, optional
+        Number of bond types.
+    extra_bonds, extra_special : int, optional
+        ``extra bond per atom`` and ``extra special per atom``.
+    title : str, optional
+        First line.
+    tilt : bool, optional
+        Write a zero ``xy xz yz`` tilt line (a triclinic box a deck can shear).
+    fmt, box_fmt : str, optional
+        Float format of atom/velocity values and of the box: ``"r"`` (repr,
+        exact round trip) or a format spec such as ``".10g"``.
+    allow_isolated, boundary, min_boundary_ratio, max_overlap, periodic
+        Passed to ``check_scene`` (with the box).
+
+    Returns
+    -------
+    dict
+        The statistics of ``check_scene``.
+
+    Raises
+    ------
+    SceneError
+        When the scene breaks a guarantee (nothing is written then).
+    """
+    x = np.asarray(x, float)
+    radius = np.asarray(radius, float)
+    n = len(x)
+    b = np.asarray(beams, np.int64).reshape(-1, 2)
+    if box is None:
+        m = 10 * radius.max()
+        box = (x[:, 0].min() - m, x[:, 0].max() + m, x[:, 1].min() - m, x[:, 1].max() + m)
+    box = [float(v) for v in box]
+    stats = check_scene(x, radius, b, allow_isolated=allow_isolated, boundary=boundary,
+                        min_boundary_ratio=min_boundary_ratio, max_overlap=max_overlap,
+                        box=box, periodic=periodic)
+    types = np.ones(n, int) if types is None else np.asarray(types, int)
+    if ntypes is None:
+        ntypes = int(types.max()) if n else 1
+    f = lambda v: _fmt(v, fmt)        # noqa: E731
+    fb = lambda v: _fmt(v, box_fmt)   # noqa: E731
+    lines = [title, "", f"{n} atoms", f"{len(b)} bonds", f"{ntypes} atom types",
+             f"{nbondtypes} bond types", f"{extra_bonds} extra bond per atom",
+             f"{extra_special} extra special per atom", "",
+             f"{fb(box[0])} {fb(box[1])} xlo xhi", f"{fb(box[2])} {fb(box[3])} ylo yhi",
+             "-0.5 0.5 zlo zhi"]
+    if tilt:
+        lines.append("0.0 0.0 0.0 xy xz yz")
+    lines += ["", "Atoms # bpm/sphere", ""]
+    dens = repr(float(density))
+    lines += [f"{k + 1} 1 {int(types[k])} {f(2 * radius[k])} {dens} {f(x[k, 0])} {f(x[k, 1])} 0.0"
+              for k in range(n)]
+    if vel is not None:
+        v = np.asarray(vel, float)
+        lines += ["", "Velocities", ""]
+        lines += [f"{k + 1} {f(v[k, 0])} {f(v[k, 1])} 0.0 0.0 0.0 {f(v[k, 2])}" for k in range(n)]
+    if len(b):
+        bt = np.ones(len(b), int) if bond_types is None else np.asarray(bond_types, int)
+        lines += ["", "Bonds", ""]
+        lines += [f"{m + 1} {int(bt[m])} {int(i) + 1} {int(j) + 1}" for m, (i, j) in enumerate(b)]
+    with open(path, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return stats
+
+
+def deck_header(boundary: str = "p p p", cutoff: float | None = None, units: str = "si") -> str:
+    """The settings every ICEDEM deck needs before ``read_data``.
+
+    ``dimension 2``, ``atom_style bpm/sphere``, ``newton on off`` (bpm bonds
+    need newton_bond off), ``comm_modify vel yes`` (ghost velocities for the
+    beam damping) and ``special_bonds lj 0 1 1 coul 1 1 1`` (no pair force
+    between bonded discs, the full pair force between discs two or three
+    beams apart).
+
+    Parameters
+    ----------
+    boundary : str, optional
+        The ``boundary`` command's argument.
+    cutoff : float, optional
+        Ghost cutoff (``comm_modify ... cutoff``); default LAMMPS'.
+    units : str, optional
+        LAMMPS units.
+
+    Returns
+    -------
+    str
+        The commands, one a line, ending with a newline.
+    """
+    cut = f" cutoff {cutoff}" if cutoff else ""
+    return (f"dimension 2\nunits {units}\natom_style bpm/sphere\nboundary {boundary}\n"
+            f"newton on off\ncomm_modify vel yes{cut}\nspecial_bonds lj 0 1 1 coul 1 1 1\n")
