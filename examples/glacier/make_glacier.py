@@ -31,43 +31,49 @@ import sys
 import numpy as np
 from scipy.spatial import cKDTree
 
-from icedem.lattice import delaunay_beams
+from icedem import scene as S
 from icedem.moduli import beams_from_moduli
 
 RHO = 917.0
 
 
-def build(length, thickness, a, jitter, notch_depth, notch_height, water, seed):
+def build(length, thickness, a, jitter, notch_depth, notch_height, water, seed,
+          flat_bed=True):
+    """Disc centres and radii of the glacier (the scene layer, icedem.scene).
+
+    Sites of a triangular lattice (spacing a, rows at h (j + 1/2)), each moved
+    uniformly in the square +-jitter a; the melt notch is cut before the
+    radii and the beams are made, so its faces are bonded like the interior.
+    Radii grow until each disc touches its closest neighbour surface, and
+    the bed (y = 0) and the back wall (x = 0) bound them too.
+
+    flat_bed (the default since the scene layer): the bed row sits flat at
+    y = a/2 (its x jitter kept, no y jitter), so the bed bounds its radii at
+    a/2 like the lattice bounds the others.  With the first version's bed
+    row (y = h/2 +- jitter a, flat_bed=False) the bed clipped those radii to
+    0.88-1.28 m against 1.16 m inside, and the C rule left the bed row with
+    2.57 beams per disc (13 discs with none, 42 with one).
+    """
     rng = np.random.default_rng(seed)
-    h = a * math.sqrt(3.0) / 2.0
-    ny = int(thickness / h)
-    nx = int(length / a)
-    pts = []
-    for j in range(ny):
-        for i in range(nx):
-            pts.append((a * (i + 0.5 * (j % 2) + 0.5), h * (j + 0.5)))
-    x = np.array(pts)
-    x += rng.uniform(-jitter * a, jitter * a, x.shape)
-    # melt notch: remove discs within the notch at the front, centred on the water line
-    if notch_depth > 0 and notch_height > 0:
-        cut = (x[:, 0] > length - notch_depth) & (np.abs(x[:, 1] - water) < notch_height / 2)
-        x = x[~cut]
-    # radii: start at half the nearest-neighbour distance, then let each disc
-    # (in random order, a few sweeps) grow until it touches its closest
-    # neighbour surface: r_i = min_j (d_ij - r_j).  No two discs overlap, and
-    # most touch two or more neighbours (a polydisperse, jammed-like packing).
-    # the bed (y = 0) and the back wall (x = 0) bound the discs too
-    tree = cKDTree(x)
-    d, nb = tree.query(x, k=9)
-    wall = np.minimum(x[:, 0], x[:, 1])
-    r = np.minimum(0.5 * d[:, 1], wall)
-    for _ in range(6):
-        for i in rng.permutation(len(x)):
-            r[i] = max(r[i], min(float(np.min(d[i, 1:] - r[nb[i, 1:]])), wall[i]))
-    r *= 0.999999
+    nx, ny = int(length / a), int(thickness / (a * math.sqrt(3.0) / 2.0))
+    x = S.jitter_square(S.triangular_sites(nx, ny, a, shift=(0.5, 0.5)), jitter * a, rng)
+    if flat_bed:
+        x[:nx, 1] = 0.5 * a
+    x = x[S.cut_notch(x, length, notch_depth, water, notch_height)]
+    # no two discs overlap (a broken beam must not release an overlap)
+    r = S.radii_grow(x, rng, wall=np.minimum(x[:, 0], x[:, 1]))
     if np.any(r < 0.2 * a):
         raise RuntimeError("a disc came out smaller than 0.2 a (jitter too large?)")
     return x, r
+
+
+def boundary_groups(x, a):
+    """Bed, surface, front and back rows of the scene: the discs within 3/4
+    of a row spacing h (bed, surface) or of the spacing a (cliff, back wall)
+    of each side."""
+    h = a * math.sqrt(3.0) / 2.0
+    w = {"bed": 0.75 * h, "surface": 0.75 * h, "front": 0.75 * a, "back": 0.75 * a}
+    return S.edge_groups(x, w, ("bed", "surface", "front", "back"))
 
 
 def main(argv=None):
@@ -87,33 +93,34 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=2015)
     ap.add_argument("--sea-extent", type=float, default=300.0,
                     help="open water in front of the cliff (box size)")
+    ap.add_argument("--old-bed", action="store_true",
+                    help="the first version's jittered bed row (under-bonded: write_data refuses it)")
     ap.add_argument("-o", "--output", default="glacier.data")
     ap.add_argument("--params", default="glacier.params")
     a = ap.parse_args(argv)
 
     x, r = build(a.length, a.thickness, a.spacing, a.jitter, a.notch_depth, a.notch_height,
-                 a.water, a.seed)
+                 a.water, a.seed, flat_bed=not a.old_bed)
     n = len(x)
     # no two discs overlap (a broken beam must not release an overlap)
     close = cKDTree(x).query_pairs(2.0 * r.max(), output_type="ndarray")
     gap = np.hypot(*(x[close[:, 1]] - x[close[:, 0]]).T) - r[close[:, 0]] - r[close[:, 1]]
     assert gap.min() >= 0.0, gap.min()
-    res = delaunay_beams(x, r, a.C)
-    beams = res.pairs + 1
+    pairs = S.join_beams(x, r, a.C)
     area = a.length * a.thickness
-    rho_b = len(beams) / area
+    rho_b = len(pairs) / area
     ks, kb = beams_from_moduli(a.Y, a.nu, rho_b)
-    l0 = np.hypot(*(x[res.pairs[:, 1]] - x[res.pairs[:, 0]]).T)
+    l0 = np.hypot(*(x[pairs[:, 1]] - x[pairs[:, 0]]).T)
     m = RHO * math.pi * r ** 2
-    m_eff = np.median(m[res.pairs[:, 0]] * m[res.pairs[:, 1]] /
-                      (m[res.pairs[:, 0]] + m[res.pairs[:, 1]]))
+    m_eff = np.median(m[pairs[:, 0]] * m[pairs[:, 1]] /
+                      (m[pairs[:, 0]] + m[pairs[:, 1]]))
     lmed = float(np.median(l0))
     k_ax = ks / lmed ** 2
     smu = a.damping * 2.0 * math.sqrt(m_eff * k_ax)
     inertia = 0.5 * np.median(m) * np.median(r) ** 2
     bmu = a.damping * 2.0 * math.sqrt(inertia * kb) if kb > 0 else 0.0
     # explicit step: omega_max^2 ~ z k_ax / m_min (z ~ 6 beams); keep a factor 5 margin
-    z = 2.0 * len(beams) / n
+    z = 2.0 * len(pairs) / n
     mmin = float(m.min())
     dt = 0.2 * 2.0 / math.sqrt(2.0 * z * ks / float(l0.min()) ** 2 / mmin)
     rmax = float(r.max())
@@ -121,21 +128,14 @@ def main(argv=None):
 
     lo_x, hi_x = -5.0, a.length + a.sea_extent
     lo_y, hi_y = -5.0, a.thickness + 60.0
-    with open(a.output, "w") as fh:
-        fh.write(f"ICEDEM glacier front: L={a.length} H={a.thickness} a={a.spacing} "
-                 f"C={a.C} seed={a.seed}\n\n")
-        fh.write(f"{n} atoms\n{len(beams)} bonds\n1 atom types\n1 bond types\n"
-                 f"8 extra bond per atom\n16 extra special per atom\n\n")
-        fh.write(f"{lo_x} {hi_x} xlo xhi\n{lo_y} {hi_y} ylo yhi\n-0.5 0.5 zlo zhi\n\n")
-        fh.write("Atoms # bpm/sphere\n\n")
-        for k in range(n):
-            fh.write(f"{k + 1} 1 1 {2 * r[k]:.10g} 1.0 {x[k, 0]:.10g} {x[k, 1]:.10g} 0.0\n")
-        fh.write("\nBonds\n\n")
-        for b, (i, j) in enumerate(beams):
-            fh.write(f"{b + 1} 1 {i} {j}\n")
+    stats = S.write_data(a.output, x, r, pairs, (lo_x, hi_x, lo_y, hi_y),
+                         title=f"ICEDEM glacier front: L={a.length} H={a.thickness} "
+                               f"a={a.spacing} C={a.C} seed={a.seed}",
+                         extra_bonds=8, extra_special=16, fmt=".10g",
+                         boundary=boundary_groups(x, a.spacing))
     with open(a.params, "w") as fh:
         fh.write(f"# written by make_glacier.py {' '.join(argv or sys.argv[1:])}\n")
-        fh.write(f"# {n} discs, {len(beams)} beams, mean coordination {zmean:.3f}, "
+        fh.write(f"# {n} discs, {len(pairs)} beams, mean coordination {zmean:.3f}, "
                  f"rho_b = {rho_b:.5g} /m^2, r = {r.min():.3g}..{rmax:.3g} m\n")
         fh.write(f"# Eq. 8 for Y = {a.Y:g} Pa, nu = {a.nu}: ks = {ks:.6g} J, kb = {kb:.6g} J\n")
         for name, val in (("ks", ks), ("kb", kb), ("smu", smu), ("bmu", bmu),
@@ -144,8 +144,12 @@ def main(argv=None):
                           ("kcontact", ks), ("gcontact", smu),
                           ("xlo_box", lo_x), ("xhi_box", hi_x)):
             fh.write(f"variable {name} equal {val:.10g}\n")
-    print(f"{n} discs, {len(beams)} beams (mean coordination {zmean:.2f}), rho_b = {rho_b:.4g}, "
+    rows = ", ".join(f"{k} {v[0]:.2f} ({v[1]} discs)" for k, v in stats["z_boundary"].items())
+    print(f"{n} discs, {len(pairs)} beams (mean coordination {zmean:.2f}), rho_b = {rho_b:.4g}, "
           f"ks = {ks:.4g}, kb = {kb:.4g}, dt = {dt:.3g} s -> {a.output}, {a.params}")
+    print(f"beams per disc: interior {stats['z_interior']:.2f}, {rows}; "
+          f"{int(np.sum(stats['z'] == 0))} discs without a beam, "
+          f"{int(np.sum(stats['z'] == 1))} with one")
 
 
 if __name__ == "__main__":

@@ -60,12 +60,12 @@ class SceneError(ValueError):
 # lattice builders
 # ---------------------------------------------------------------------------
 
-def triangular_sites(nx: int, ny: int, a: float = 1.0, offset: Sequence[float] = (0.0, 0.0),
+def triangular_sites(nx: int, ny: int, a: float = 1.0, shift: Sequence[float] = (0.0, 0.0),
                      order: str = "rows") -> np.ndarray:
     """Sites of a triangular lattice with horizontal rows.
 
-    Site (i, j) is at ``(a (i + (j % 2) / 2) + offset[0], a sqrt(3)/2 j + offset[1])``
-    (odd rows shifted by a/2).
+    Site (i, j) is at ``(a (i + (j % 2) / 2 + shift[0]), h (j + shift[1]))``
+    with the row spacing h = a sqrt(3)/2 (odd rows shifted by a/2).
 
     Parameters
     ----------
@@ -73,8 +73,8 @@ def triangular_sites(nx: int, ny: int, a: float = 1.0, offset: Sequence[float] =
         Sites per row and number of rows.
     a : float, optional
         Lattice spacing.
-    offset : sequence of float, optional
-        Position of site (0, 0).
+    shift : sequence of float, optional
+        Position of site (0, 0) in units of (a, h).
     order : {"rows", "columns"}, optional
         ``"rows"``: index k = j nx + i (row by row); ``"columns"``: k = i ny + j.
 
@@ -90,7 +90,7 @@ def triangular_sites(nx: int, ny: int, a: float = 1.0, offset: Sequence[float] =
     else:
         raise ValueError(f"triangular_sites: order must be 'rows' or 'columns', not {order!r}")
     h = a * SQRT3_2
-    return np.column_stack([a * (i + 0.5 * (j % 2)) + offset[0], h * j + offset[1]])
+    return np.column_stack([a * (i + 0.5 * (j % 2) + shift[0]), h * (j + shift[1])])
 
 
 def jitter_square(x: ArrayLike, amount: float, rng: np.random.Generator) -> np.ndarray:
@@ -436,7 +436,7 @@ def join_within(x: ArrayLike, dmax: float) -> np.ndarray:
 # boundary groups
 # ---------------------------------------------------------------------------
 
-def edge_groups(x: ArrayLike, width: float,
+def edge_groups(x: ArrayLike, width: float | Mapping[str, float],
                 sides: Iterable[str] = ("bed", "surface", "front", "back")
                 ) -> dict[str, np.ndarray]:
     """Discs within ``width`` of the extreme centres on each side.
@@ -445,8 +445,9 @@ def edge_groups(x: ArrayLike, width: float,
     ----------
     x : array_like
         (N, 2) centres.
-    width : float
-        Width of a boundary row (about one lattice spacing).
+    width : float or mapping of str to float
+        Width of a boundary row (less than the distance to the next row),
+        one for all sides or per side.
     sides : iterable of str, optional
         Any of ``"bed"`` (lowest y), ``"surface"`` (highest y), ``"front"``
         (highest x), ``"back"`` (lowest x).
@@ -459,14 +460,15 @@ def edge_groups(x: ArrayLike, width: float,
     x = np.asarray(x, float)
     out = {}
     for s in sides:
+        w = width[s] if isinstance(width, Mapping) else width
         if s == "bed":
-            out[s] = x[:, 1] < x[:, 1].min() + width
+            out[s] = x[:, 1] < x[:, 1].min() + w
         elif s == "surface":
-            out[s] = x[:, 1] > x[:, 1].max() - width
+            out[s] = x[:, 1] > x[:, 1].max() - w
         elif s == "front":
-            out[s] = x[:, 0] > x[:, 0].max() - width
+            out[s] = x[:, 0] > x[:, 0].max() - w
         elif s == "back":
-            out[s] = x[:, 0] < x[:, 0].min() + width
+            out[s] = x[:, 0] < x[:, 0].min() + w
         else:
             raise ValueError(f"edge_groups: unknown side {s!r}")
     return out
