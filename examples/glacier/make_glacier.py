@@ -38,7 +38,7 @@ RHO = 917.0
 
 
 def build(length, thickness, a, jitter, notch_depth, notch_height, water, seed,
-          flat_bed=True):
+          flat_walls=True):
     """Disc centres and radii of the glacier (the scene layer, icedem.scene).
 
     Sites of a triangular lattice (spacing a, rows at h (j + 1/2)), each moved
@@ -47,18 +47,22 @@ def build(length, thickness, a, jitter, notch_depth, notch_height, water, seed,
     Radii grow until each disc touches its closest neighbour surface, and
     the bed (y = 0) and the back wall (x = 0) bound them too.
 
-    flat_bed (the default since the scene layer): the bed row sits flat at
-    y = a/2 (its x jitter kept, no y jitter), so the bed bounds its radii at
-    a/2 like the lattice bounds the others.  With the first version's bed
-    row (y = h/2 +- jitter a, flat_bed=False) the bed clipped those radii to
-    0.88-1.28 m against 1.16 m inside, and the C rule left the bed row with
-    2.57 beams per disc (13 discs with none, 42 with one).
+    flat_walls (the default since the scene layer): the discs next to a
+    wall sit a/2 from it without jitter towards it (the bed row at y = a/2,
+    its x jitter kept; the first disc of every even row at x = a/2, its y
+    jitter kept), so the wall bounds their radii at a/2 like the lattice
+    bounds the others.  With the first version's rows (flat_walls=False)
+    the bed clipped the bed row's radii to 0.88-1.28 m against 1.16 m
+    inside, and the C rule left the bed row with 2.57 beams per disc (13 of
+    13 086 discs with none, 42 with one); the back wall did the same to a
+    few discs (one without a beam in a 100 m long glacier).
     """
     rng = np.random.default_rng(seed)
     nx, ny = int(length / a), int(thickness / (a * math.sqrt(3.0) / 2.0))
     x = S.jitter_square(S.triangular_sites(nx, ny, a, shift=(0.5, 0.5)), jitter * a, rng)
-    if flat_bed:
-        x[:nx, 1] = 0.5 * a
+    if flat_walls:
+        x[:nx, 1] = 0.5 * a                 # bed row, on the bed
+        x[np.arange(0, ny, 2) * nx, 0] = 0.5 * a   # first disc of the even rows, on the back wall
     x = x[S.cut_notch(x, length, notch_depth, water, notch_height)]
     # no two discs overlap (a broken beam must not release an overlap)
     r = S.radii_grow(x, rng, wall=np.minimum(x[:, 0], x[:, 1]))
@@ -93,14 +97,15 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=2015)
     ap.add_argument("--sea-extent", type=float, default=300.0,
                     help="open water in front of the cliff (box size)")
-    ap.add_argument("--old-bed", action="store_true",
-                    help="the first version's jittered bed row (under-bonded: write_data refuses it)")
+    ap.add_argument("--old-walls", action="store_true",
+                    help="the first version's jittered bed row and back column "
+                         "(under-bonded: write_data refuses it)")
     ap.add_argument("-o", "--output", default="glacier.data")
     ap.add_argument("--params", default="glacier.params")
     a = ap.parse_args(argv)
 
     x, r = build(a.length, a.thickness, a.spacing, a.jitter, a.notch_depth, a.notch_height,
-                 a.water, a.seed, flat_bed=not a.old_bed)
+                 a.water, a.seed, flat_walls=not a.old_walls)
     n = len(x)
     # no two discs overlap (a broken beam must not release an overlap)
     close = cKDTree(x).query_pairs(2.0 * r.max(), output_type="ndarray")
