@@ -18,6 +18,8 @@ import sys
 
 import numpy as np
 
+from icedem import scene as S
+
 
 def build(nx, ny, seed=1, rnoise=0.02, xnoise=0.02, vel=1e-3):
     if ny % 2:
@@ -52,23 +54,14 @@ def build(nx, ny, seed=1, rnoise=0.02, xnoise=0.02, vel=1e-3):
 
 
 def write(path, L):
-    x, r, bonds, box, v = L["x"], L["radius"], L["bonds"], L["box"], L["v"]
-    n = len(x)
-    with open(path, "w") as f:
-        f.write("ICEDEM benchmark lattice (bench/make_lattice.py)\n\n")
-        f.write(f"{n} atoms\n{len(bonds)} bonds\n1 atom types\n1 bond types\n")
-        f.write("3 extra bond per atom\n12 extra special per atom\n\n")
-        f.write(f"{box[0]:.17g} {box[1]:.17g} xlo xhi\n{box[2]:.17g} {box[3]:.17g} ylo yhi\n")
-        f.write("-0.5 0.5 zlo zhi\n\nAtoms # bpm/sphere\n\n")
-        # id molecule type diameter density x y z
-        for k in range(n):
-            f.write(f"{k + 1} 1 1 {2 * r[k]:.17g} 1.0 {x[k, 0]:.17g} {x[k, 1]:.17g} 0.0\n")
-        f.write("\nVelocities\n\n")
-        for k in range(n):
-            f.write(f"{k + 1} {v[k, 0]:.17g} {v[k, 1]:.17g} 0.0 0.0 0.0 {v[k, 2]:.17g}\n")
-        f.write("\nBonds\n\n")
-        for m, (a, b) in enumerate(bonds):
-            f.write(f"{m + 1} 1 {a} {b}\n")
+    """The data file (icedem.scene.write_data), with velocities.  Every disc
+    has its 6 beams; the radius noise lets a bonded pair overlap by up to
+    about 4 % of r1 + r2 (a benchmark lattice: nothing breaks), so the
+    writer's overlap limit is 10 % here (minimum image, periodic box)."""
+    return S.write_data(path, L["x"], L["radius"], np.asarray(L["bonds"]) - 1, L["box"],
+                        vel=L["v"], title="ICEDEM benchmark lattice (bench/make_lattice.py)",
+                        extra_bonds=3, extra_special=12, fmt=".17g", box_fmt=".17g",
+                        max_overlap=0.1, periodic=(True, True))
 
 
 def main(argv=None):
