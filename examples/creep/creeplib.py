@@ -12,17 +12,16 @@ Everything the scripts need is in this file (numpy, scipy, the icedem
 package and the lmp of this environment).
 """
 
-import os
-import re
-import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from icedem.io import read_thermo
+from icedem.io import read_log
 from icedem.lattice import delaunay_beams
-from icedem.runtime import lmp_command
+from icedem.runtime import run_deck as _run_deck
+from icedem.scene import deck_header
+from icedem.scene import write_data as write_scene
 
 # ----------------------------------------------------------------------------
 # parameters
@@ -97,18 +96,15 @@ def make_lattice(p: Params):
 
 
 def write_data(path, lat, extra_bonds=8, extra_special=40):
-    x, r, types, bonds, box = lat["x"], lat["r"], lat["types"], lat["bonds"], lat["box"]
-    lines = ["ICEDEM creep block", "", f"{len(x)} atoms", f"{len(bonds)} bonds",
-             "3 atom types", "1 bond types",
-             f"{extra_bonds} extra bond per atom", f"{extra_special} extra special per atom", "",
-             f"{float(box[0])!r} {float(box[1])!r} xlo xhi", f"{float(box[2])!r} {float(box[3])!r} ylo yhi",
-             "-0.5 0.5 zlo zhi", "", "Atoms # bpm/sphere", ""]
-    for k in range(len(x)):
-        lines.append(f"{k + 1} 1 {types[k]} {float(2 * r[k])!r} 1.0 {float(x[k, 0])!r} {float(x[k, 1])!r} 0.0")
-    lines += ["", "Bonds", ""]
-    for b, (i, j) in enumerate(bonds):
-        lines.append(f"{b + 1} 1 {i + 1} {j + 1}")
-    Path(path).write_text("\n".join(lines) + "\n")
+    """The data file (icedem.scene.write_data), checked: every disc has a
+    beam, the floor and platen rows are bonded like the interior, no bonded
+    pair overlaps (minimum image in x)."""
+    types = np.asarray(lat["types"])
+    return write_scene(path, lat["x"], lat["r"], np.asarray(lat["bonds"], np.int64).reshape(-1, 2),
+                       lat["box"], types=types, ntypes=3, title="ICEDEM creep block",
+                       extra_bonds=extra_bonds, extra_special=extra_special,
+                       boundary={"floor": types == 2, "platen": types == 3},
+                       periodic=(True, False))
 
 
 def coordination_max(lat):
@@ -122,14 +118,7 @@ def coordination_max(lat):
 # ----------------------------------------------------------------------------
 # decks
 
-HEADER = """dimension 2
-units si
-atom_style bpm/sphere
-boundary p f p
-newton on off
-comm_modify vel yes cutoff 3.0
-special_bonds lj 0 1 1 coul 1 1 1
-read_data data.lat
+HEADER = deck_header(boundary="p f p", cutoff=3.0) + """read_data data.lat
 set group all density/disc 1.0
 group bot type 2
 group top type 3
@@ -250,28 +239,22 @@ run {steps}
 
 
 def run_deck(deck, workdir, lat, timeout=3600, log="log.lammps"):
+    """Write data.lat and in.creep in workdir, run lmp there (icedem.runtime.run_deck);
+    return the screen output."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     write_data(workdir / "data.lat", lat)
-    (workdir / "in.creep").write_text(deck)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    p = subprocess.run([lmp_command(), "-in", "in.creep", "-nocite", "-log", log],
-                       cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
-    out = p.stdout + p.stderr
-    if p.returncode != 0:
-        raise RuntimeError(f"lmp failed in {workdir} (rc={p.returncode}):\n{out[-3000:]}")
-    return out
+    return _run_deck(deck, workdir, name="in.creep", log=log, timeout=timeout).output
 
 
 def thermo_table(output):
     """The last thermo block: dict column -> array."""
-    cols, a = read_thermo(output)[-1]
-    return {c: a[:, i] for i, c in enumerate(cols)}
+    return read_log(output).last()
 
 
 def loop_time(output):
-    m = re.findall(r"Loop time of ([0-9.eE+-]+)", output)
-    return float(m[-1]) if m else float("nan")
+    """Seconds of the last run loop (nan without any)."""
+    return read_log(output).loop_time
 
 
 # ----------------------------------------------------------------------------
