@@ -8,15 +8,13 @@ getrusage(RUSAGE_CHILDREN), times the fraction of its wall time spent in the
 LAMMPS run loops ("Loop time of" lines).  disc-steps/s = discs x steps / loop
 CPU seconds."""
 
-import os
-import re
 import resource
-import subprocess
 import time
 from pathlib import Path
 
 from icedem import elastic as E
-from icedem.runtime import lmp_command
+from icedem.io import read_log
+from icedem.runtime import run_deck
 
 
 class CPUTimer:
@@ -60,35 +58,30 @@ class CPUTimer:
 
 
 def loop_seconds(out):
-    return sum(float(m) for m in re.findall(r"Loop time of ([0-9.eE+-]+) on", out))
+    """Seconds of all run loops of an output (icedem.io.read_log)."""
+    return read_log(out).total_loop_time
 
 
 def loop_steps(out):
-    return sum(int(m) for m in re.findall(r"Loop time of [0-9.eE+-]+ on \d+ procs for (\d+) steps",
-                                          out))
+    """Steps of all run loops of an output."""
+    return read_log(out).total_steps
 
 
 def cpu_pct(out):
     """The %CPU of the LAMMPS timer summary of the last run ('NN.N% CPU use')."""
-    m = re.findall(r"([0-9.]+)% CPU use", out)
-    return float(m[-1]) if m else float("nan")
+    c = read_log(out).cpu_use
+    return c[-1] if c else float("nan")
 
 
 def run_lmp(deck, workdir, timeout=600):
     """Run a deck text in workdir (1 rank); returns (output, child CPU s, wall s)."""
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    (workdir / "in.run").write_text(deck)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    p = subprocess.run([lmp_command(), "-in", "in.run", "-nocite", "-log", "none"], cwd=workdir,
-                       capture_output=True, text=True, timeout=timeout, env=env)
+    out = run_deck(deck, workdir, name="in.run", log="none", timeout=timeout).output
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    out = p.stdout + p.stderr
-    if p.returncode != 0:
-        raise RuntimeError(f"lmp failed in {workdir} (rc={p.returncode}):\n{out[-3000:]}")
     return out, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), wall
 
 

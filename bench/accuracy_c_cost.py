@@ -25,6 +25,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import acclib  # noqa: E402
 from icedem import elastic as E  # noqa: E402
+from icedem.io import read_log  # noqa: E402
 from icedem.lattice import random_disc_packing  # noqa: E402
 
 CS = (1.1, 1.2, 1.4, 1.6)
@@ -56,7 +57,7 @@ run {STEPS}
 
 def timed(deck, workdir):
     out, _, _ = acclib.run_lmp(deck, workdir)
-    loop = float(re.findall(r"Loop time of ([0-9.eE+-]+) on", out)[-1])
+    loop = read_log(out).loops[-1].seconds
     pct = acclib.cpu_pct(out)
     return dict(cpu=loop * pct / 100.0, bond=bond_seconds(out) * pct / 100.0, pct=pct)
 

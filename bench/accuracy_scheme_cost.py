@@ -19,7 +19,6 @@ of steps: 1e4 steps each.
 
 Usage: python bench/accuracy_scheme_cost.py   (about 40 s)"""
 
-import re
 import sys
 import tempfile
 from pathlib import Path
@@ -31,6 +30,7 @@ sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "tests" / "python"))
 import acclib  # noqa: E402
 from icedem import elastic as E  # noqa: E402
+from icedem.io import read_log  # noqa: E402
 from icedem_testlib import thermo  # noqa: E402
 
 N, C, SEED = 600, 1.2, 3
@@ -72,7 +72,7 @@ def run(lat, scheme, dt, steps, d, every=10):
     cols, rows = thermo(out)[-1]
     if rows.shape[0] < steps // every + 1:
         return None, "stopped"
-    loop = float(re.findall(r"Loop time of ([0-9.eE+-]+) on", out)[-1])
+    loop = read_log(out).loops[-1].seconds
     return dict(t=rows[:, 0] * dt, e=rows[:, 1], cpu=loop * acclib.cpu_pct(out) / 100.0), out
 
 

@@ -17,20 +17,17 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "python"))
-from icedem.runtime import lmp_command  # noqa: E402
+from icedem.io import read_log  # noqa: E402
+from icedem.runtime import run_deck  # noqa: E402
 
 CREEP = "fix creep all icedem/creep 10 break {nu0} create 1.2 {rate} maxbeams 6 seed 7\n"
 
 
 def run(deck, wd):
-    (wd / "in.deck").write_text(deck)
-    p = subprocess.run([lmp_command(), "-in", "in.deck", "-nocite"], cwd=wd, capture_output=True,
-                       text=True, env={"OMP_NUM_THREADS": "1", **__import__("os").environ})
-    if p.returncode:
-        raise RuntimeError(p.stdout[-3000:] + p.stderr[-2000:])
-    loop = float(re.search(r"^Loop time of (\S+)", p.stdout, re.M).group(1))
-    builds = int(re.search(r"^Neighbor list builds = (\d+)", p.stdout, re.M).group(1))
-    return loop, builds, p.stdout
+    out = run_deck(deck, wd, name="in.deck").output
+    loop = read_log(out).loops[0].seconds
+    builds = int(re.search(r"^Neighbor list builds = (\d+)", out, re.M).group(1))
+    return loop, builds, out
 
 
 def main():

@@ -21,10 +21,12 @@ import argparse
 import math
 import os
 import re
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from icedem.io import read_log
+from icedem.runtime import run_deck
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -36,15 +38,12 @@ FIXES = {
 
 
 def run(deck, wd, lmp):
-    (wd / "in.deck").write_text(deck)
-    p = subprocess.run([lmp, "-in", "in.deck", "-nocite", "-log", "none"], cwd=wd,
-                       capture_output=True, text=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
-    if p.returncode:
-        raise RuntimeError(p.stdout[-3000:] + p.stderr[-2000:])
-    loop = float(re.search(r"^Loop time of (\S+)", p.stdout, re.M).group(1))
-    cpu = float(re.search(r"([\d.]+)% CPU use", p.stdout).group(1))
-    builds = int(re.search(r"^Neighbor list builds = (\d+)", p.stdout, re.M).group(1))
-    ke = float([ln for ln in p.stdout.splitlines() if re.match(r"^\s*\d+\s+\S+\s+\S+", ln)
+    out = run_deck(deck, wd, name="in.deck", log="none", lmp=lmp).output
+    log = read_log(out)
+    loop = log.loops[0].seconds
+    cpu = log.cpu_use[0]
+    builds = int(re.search(r"^Neighbor list builds = (\d+)", out, re.M).group(1))
+    ke = float([ln for ln in out.splitlines() if re.match(r"^\s*\d+\s+\S+\s+\S+", ln)
                 and not ln.strip().startswith("Step")][-1].split()[1])
     return {"loop": loop, "cpu": loop * cpu / 100.0, "builds": builds, "ke": ke}
 

@@ -27,9 +27,7 @@ From C: ``isotropic_moduli`` gives Y = (C11^2 - C12^2)/C11 and nu = C12/C11
 C66 vs (C11 - C12)/2.
 """
 
-import os
 import re
-import subprocess
 import tempfile
 from pathlib import Path
 
@@ -206,30 +204,26 @@ def make_periodic_lattice(n, C, seed=1, dmin=0.5, dmax=2.0, phi=0.84, aspect=1.0
     return Lattice(x, r, b.pairs, b.shift, box, C)
 
 
-def write_lattice_data(path, lat, density=1.0, triclinic=True):
+def write_lattice_data(path, lat, density=1.0, triclinic=True, max_overlap=0.02,
+                       allow_isolated=False):
     """bpm/sphere data file of a periodic lattice (atom IDs = index + 1,
-    bond type 1).  With triclinic=True the box has a zero xy tilt so that
-    shear tests can tilt it."""
+    bond type 1), written by ``icedem.scene.write_data`` with its checks
+    (minimum image in x and y).  With triclinic=True the box has a zero xy
+    tilt so that shear tests can tilt it.  A relaxed random packing keeps
+    residual overlaps (below 1 % of r1 + r2 after 800 relaxation steps):
+    bonded pairs may overlap by ``max_overlap`` (r1 + r2); nothing breaks
+    in the moduli decks."""
+    from .scene import write_data
+
     x, r = lat.x, lat.radius
     z = np.bincount(lat.pairs.ravel(), minlength=len(x))
     b = lat.box
-    lines = ["ICEDEM periodic lattice", "", f"{len(x)} atoms", f"{len(lat.pairs)} bonds",
-             "1 atom types", "1 bond types", "2 extra bond per atom",
-             f"{int(2 * z.max() + 8)} extra special per atom", "",
-             f"{b[0]!r} {b[1]!r} xlo xhi", f"{b[2]!r} {b[3]!r} ylo yhi", "-0.5 0.5 zlo zhi"]
-    if triclinic:
-        lines.append("0.0 0.0 0.0 xy xz yz")
-    lines += ["", "Atoms # bpm/sphere", ""]
     lo = np.array([b[0], b[2]])
     L = np.array([b[1] - b[0], b[3] - b[2]])
     xw = lo + np.mod(x - lo, L)
-    for k in range(len(x)):
-        lines.append(f"{k + 1} 1 1 {float(2 * r[k])!r} {float(density)!r} "
-                     f"{float(xw[k, 0])!r} {float(xw[k, 1])!r} 0.0")
-    lines += ["", "Bonds", ""]
-    for m, (i, j) in enumerate(lat.pairs):
-        lines.append(f"{m + 1} 1 {i + 1} {j + 1}")
-    Path(path).write_text("\n".join(lines) + "\n")
+    write_data(path, xw, r, lat.pairs, b, density=density, title="ICEDEM periodic lattice",
+               extra_bonds=2, extra_special=int(2 * z.max() + 8), tilt=triclinic,
+               max_overlap=max_overlap, allow_isolated=allow_isolated, periodic=(True, True))
     return path
 
 
@@ -347,20 +341,10 @@ print           "MODULI ${mode} ${strain} $(v_sxx:%.17g) $(v_syy:%.17g) $(v_sxy:
 
 
 def _run_lmp(deck_path, variables, workdir, nprocs=1, timeout=1800):
-    from .runtime import lmp_command, mpirun_command
+    from .runtime import run_deck
 
-    cmd = [lmp_command(), "-in", str(deck_path), "-nocite", "-log", "none"]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
-    if nprocs > 1:
-        cmd = [mpirun_command(), "-np", str(nprocs)] + cmd
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
-                       env=env)
-    out = p.stdout + p.stderr
-    if p.returncode != 0:
-        raise RuntimeError(f"lmp failed (rc={p.returncode}):\n{out[-3000:]}")
-    return out
+    return run_deck(Path(deck_path), workdir, nprocs=nprocs, log="none", variables=variables,
+                    timeout=timeout).output
 
 
 def measure_moduli(lat, ks, kb, density=1.0, strain=1e-4, modes=("xx", "yy", "xy"),

@@ -136,7 +136,7 @@ def _var_args(variables):
 
 
 def run_deck(deck, workdir=".", *, nprocs=1, inprocess=False, name="in.icedem", log=None,
-             variables=None, timeout=600, check=True, args=(), env=None):
+             variables=None, timeout=600, check=True, args=(), env=None, lmp=None):
     """Run a LAMMPS deck with ICEDEM: in process, or as ``lmp`` (serial or under mpirun).
 
     Parameters
@@ -167,6 +167,8 @@ def run_deck(deck, workdir=".", *, nprocs=1, inprocess=False, name="in.icedem", 
         Further lmp command-line arguments.
     env : dict, optional
         Environment of the subprocess (default: this one with OMP_NUM_THREADS=1).
+    lmp : str, optional
+        The lmp executable (default ``lmp_command()``, this environment's).
 
     Returns
     -------
@@ -213,7 +215,7 @@ def run_deck(deck, workdir=".", *, nprocs=1, inprocess=False, name="in.icedem", 
         out = (logpath.read_text() if logname != "none" and logpath.exists() else "") + err
         res = RunResult(rc, out, workdir, cmdargs)
     else:
-        cmd = [lmp_command(), "-in", str(path), "-nocite"] + (["-log", log] if log else []) + extra
+        cmd = [lmp or lmp_command(), "-in", str(path), "-nocite"] + (["-log", log] if log else []) + extra
         if nprocs > 1:
             cmd = [mpirun_command(), "-np", str(nprocs)] + cmd
         if env is None:
