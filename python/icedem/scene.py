@@ -609,8 +609,9 @@ def check_scene(x: ArrayLike, r: ArrayLike, beams: ArrayLike, *,
                     raise SceneError(
                         f"boundary {name!r} is under-bonded: mean coordination {zb:.2f} over "
                         f"{int(m.sum())} discs against {zi:.2f} in the interior (ratio "
-                        f"{zb / zi:.2f} < {min_boundary_ratio}); {len(low)} of its discs have "
-                        f"0 or 1 beam (atom IDs {_ids_text(low)})")
+                        f"{zb / zi:.2f} < {min_boundary_ratio})"
+                        + (f"; {len(low)} of its discs have 0 or 1 beam (atom IDs "
+                           f"{_ids_text(low)})" if len(low) else ""))
     if max_overlap is not None and len(b):
         d = x[b[:, 1]] - x[b[:, 0]]
         if any(periodic):
