@@ -522,7 +522,19 @@ def read_thermo(text: str) -> list[tuple[list[str], np.ndarray]]:
 
 @dataclass
 class LoopTime:
-    """One "Loop time of T on P procs for S steps with N atoms" line."""
+    """One "Loop time of T on P procs for S steps with N atoms" line.
+
+    Attributes
+    ----------
+    seconds : float
+        Loop (wall) time T.
+    procs : int
+        MPI ranks P.
+    steps : int
+        Steps S.
+    atoms : int
+        Atoms N.
+    """
 
     seconds: float
     procs: int

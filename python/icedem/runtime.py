@@ -11,12 +11,15 @@ package, the examples, the benchmarks and the tests run a deck: in this
 process, or as ``lmp`` (under ``mpirun -np N`` for N > 1).
 """
 
+from __future__ import annotations
+
 import ctypes
 import os
 import shutil
 import sys
 from importlib import metadata
 from pathlib import Path
+from typing import Mapping, Sequence
 
 from . import plugin_dir
 
@@ -55,19 +58,38 @@ def _add_plugin_path():
         os.environ["LAMMPS_PLUGIN_PATH"] = ":".join([plugin_dir()] + parts)
 
 
-def lammps(cmdargs=None, **kwargs):
-    """A LAMMPS instance (in this process, one MPI rank) with ICEDEM loaded."""
+def lammps(cmdargs: Sequence[str] | None = None, **kwargs: object) -> object:
+    """A LAMMPS instance (in this process, one MPI rank) with ICEDEM loaded.
+
+    Parameters
+    ----------
+    cmdargs : sequence of str, optional
+        LAMMPS command-line arguments (default: no log, no screen, no citation file).
+    **kwargs
+        Passed to ``lammps.lammps``.
+
+    Returns
+    -------
+    lammps.lammps
+        The instance (close it with ``close()``).
+    """
     _add_plugin_path()
     load_mpi()
     from lammps import lammps as _lammps
 
     if cmdargs is None:
         cmdargs = ["-log", "none", "-screen", "none", "-nocite"]
-    return _lammps(cmdargs=cmdargs, **kwargs)
+    return _lammps(cmdargs=list(cmdargs), **kwargs)
 
 
-def lmp_command():
-    """Path of the ``lmp`` console script of this Python environment."""
+def lmp_command() -> str:
+    """Path of the ``lmp`` console script of this Python environment.
+
+    Returns
+    -------
+    str
+        The executable (this environment's, else the first on PATH).
+    """
     exe = Path(sys.executable).parent / "lmp"
     if exe.exists():
         return str(exe)
@@ -77,8 +99,14 @@ def lmp_command():
     return found
 
 
-def mpirun_command():
-    """Path of ``mpirun`` of this environment (PyPI mpich), else from PATH."""
+def mpirun_command() -> str:
+    """Path of ``mpirun`` of this environment (PyPI mpich), else from PATH.
+
+    Returns
+    -------
+    str
+        The executable.
+    """
     exe = Path(sys.executable).parent / "mpirun"
     if exe.exists():
         return str(exe)
@@ -107,7 +135,21 @@ class RunResult:
         The command line (in process: the LAMMPS command-line arguments).
     """
 
-    def __init__(self, returncode, output, workdir, cmd):
+    def __init__(self, returncode: int, output: str, workdir: str | os.PathLike,
+                 cmd: Sequence[str]) -> None:
+        """Store one run's result.
+
+        Parameters
+        ----------
+        returncode : int
+            Exit status.
+        output : str
+            Output text.
+        workdir : str or os.PathLike
+            Folder of the run.
+        cmd : sequence of str
+            Command line.
+        """
         self.returncode = returncode
         self.output = output
         self.workdir = Path(workdir)
@@ -135,8 +177,11 @@ def _var_args(variables):
     return out
 
 
-def run_deck(deck, workdir=".", *, nprocs=1, inprocess=False, name="in.icedem", log=None,
-             variables=None, timeout=600, check=True, args=(), env=None, lmp=None):
+def run_deck(deck: str | os.PathLike, workdir: str | os.PathLike = ".", *, nprocs: int = 1,
+             inprocess: bool = False, name: str = "in.icedem", log: str | None = None,
+             variables: Mapping[str, object] | None = None, timeout: float | None = 600,
+             check: bool = True, args: Sequence[str] = (), env: Mapping[str, str] | None = None,
+             lmp: str | None = None) -> RunResult:
     """Run a LAMMPS deck with ICEDEM: in process, or as ``lmp`` (serial or under mpirun).
 
     Parameters

@@ -29,7 +29,7 @@ rule no longer bonds them; ``check_scene`` catches both defects.
 from __future__ import annotations
 
 import os
-from typing import Callable, Iterable, Mapping, Sequence
+from typing import Callable, Iterable, Mapping, Sequence, Union
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -50,6 +50,9 @@ MIN_BOUNDARY_RATIO = 0.6
 MAX_OVERLAP = 1e-6
 
 SQRT3_2 = np.sqrt(3.0) / 2.0
+
+#: a profile y(x): a constant, a function of x, or (K, 2) points (x, y)
+Profile = Union[float, Callable[[np.ndarray], np.ndarray], ArrayLike]
 
 
 class SceneError(ValueError):
@@ -345,7 +348,7 @@ def _profile(p):
     return lambda u: np.interp(u, pts[:, 0], pts[:, 1])
 
 
-def cut_glacier(x: ArrayLike, surface, bed, front: float | None = None,
+def cut_glacier(x: ArrayLike, surface: Profile, bed: Profile, front: float | None = None,
                 back: float | None = None, r: ArrayLike | None = None) -> np.ndarray:
     """Mask of the centres inside a glacier between a bed and a surface profile.
 
@@ -474,7 +477,8 @@ def edge_groups(x: ArrayLike, width: float | Mapping[str, float],
     return out
 
 
-def profile_groups(x: ArrayLike, width: float, surface=None, bed=None,
+def profile_groups(x: ArrayLike, width: float, surface: Profile | None = None,
+                   bed: Profile | None = None,
                    front: float | None = None) -> dict[str, np.ndarray]:
     """Discs within ``width`` of a surface profile, a bed profile and a front.
 
