@@ -36,6 +36,10 @@ def block(L, H, jitter=0.10, C=1.2, seed=1, r_base=R_BASE):
     h = np.sqrt(3) / 2
     x, _ = jittered_lattice(lambda u, v: (u >= 0) & (u <= L) & (v > 0.5 * h) & (v <= H),
                             (0, L, 0, H), jitter=jitter, seed=seed)
+    # whole rows only: when H is not a multiple of the row spacing, the
+    # jitter lets part of the next row in below H (a sparse top row with 2-3
+    # beams per disc that icedem.scene.write_data refuses as under-bonded)
+    x = x[np.round(x[:, 1] / h) <= np.floor(H / h + 1e-9)]
     rng = np.random.default_rng(seed + 7)
     xb = np.arange(0.0, L + 1e-9, 1.0)
     xb = xb + rng.uniform(-0.5 * jitter, 0.5 * jitter, len(xb))

@@ -534,6 +534,7 @@ def check_scene(x: ArrayLike, r: ArrayLike, beams: ArrayLike, *,
     3. Each boundary group (e.g. bed, surface, front rows) is bonded like the
        interior: its mean coordination is at least ``min_boundary_ratio``
        times the mean coordination of the discs in no boundary group.
+       Corner discs (in two groups or more) count for neither group.
     4. No bonded pair overlaps by more than ``max_overlap`` (r1 + r2)
        (``None``: not checked); distances use the minimum image along the
        ``periodic`` axes of ``box``.
@@ -599,11 +600,13 @@ def check_scene(x: ArrayLike, r: ArrayLike, beams: ArrayLike, *,
             g = np.asarray(g)
             m = g.astype(bool) if g.dtype == bool else np.isin(np.arange(n), g)
             masks[name] = m
-        inner = ~np.logical_or.reduce(list(masks.values()))
+        count = np.sum(list(masks.values()), axis=0)
+        inner = count == 0
         if inner.any():
             zi = float(z[inner].mean())
             stats["z_interior"] = zi
             for name, m in masks.items():
+                m = m & (count == 1)        # corners (in two groups) are neither
                 if not m.any():
                     continue
                 zb = float(z[m].mean())
