@@ -10,8 +10,6 @@ error of the measured axial frequency (from zero crossings of l - l0) against
 omega, next to the modified frequency acos(1 - h^2/2) / dt both schemes have
 (h = omega dt).  Usage: python bench/accuracy_dt.py  (about 10 s)."""
 
-import os
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -19,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
-from icedem_testlib import deck_header, lmp_command, thermo, write_data  # noqa: E402
+from icedem_testlib import deck_header, run_deck, thermo, write_data  # noqa: E402
 
 KS, R, RHO = 100.0, 0.5, 1.0
 M = np.pi * RHO * R ** 2
@@ -52,12 +50,7 @@ thermo_modify format float %.15g norm no
 thermo 1
 run {NSTEPS}
 """
-    (tmp / "in.acc").write_text(deck)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    p = subprocess.run([lmp_command(), "-in", "in.acc", "-nocite", "-log", "none"], cwd=tmp,
-                       capture_output=True, text=True, timeout=120, env=env)
-    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
-    blocks = thermo(p.stdout)
+    blocks = thermo(run_deck(deck, tmp, name="in.acc", log="none", timeout=120).output)
     dtc = blocks[0][1][0][1]
     assert abs(dtc * OMEGA / 2 - 1) < 1e-5  # printed with 6 digits
     dtc = 2 / OMEGA

@@ -15,7 +15,6 @@ static estimate Lf_crit = L tan(slope) / mu, writes <out>_scan.txt and
 
 import argparse
 import re
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -27,19 +26,16 @@ RES = re.compile(r"^RESULT Lf (\S+) slope (\S+) mu (\S+) ecfac (\S+) vcm (\S+) d
                  r"broken (\S+) of (\S+) t (\S+)", re.M)
 
 
-def lmp_cmd():
-    from icedem.runtime import lmp_command
-    return lmp_command()
-
-
 def run_one(lf, extra=(), workdir=HERE, log=None):
-    cmd = [lmp_cmd(), "-in", "in.slope", "-nocite", "-var", "Lf", f"{lf:g}", *extra]
-    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True)
-    out = p.stdout + p.stderr
+    from icedem.runtime import run_deck
+
+    res = run_deck(Path(workdir, "in.slope"), workdir, args=["-var", "Lf", f"{lf:g}", *extra],
+                   check=False, timeout=None)
+    out = res.output
     if log:
         Path(workdir, log.format(lf=f"{lf:g}")).write_text(out)
     m = RES.search(out)
-    if p.returncode or not m:
+    if res.returncode or not m:
         raise RuntimeError(f"in.slope Lf={lf} failed:\n{out[-3000:]}")
     keys = ["Lf", "slope", "mu", "ecfac", "vcm", "dx", "broken", "nbeams", "t"]
     return dict(zip(keys, map(float, m.groups())))

@@ -16,7 +16,7 @@ import numpy as np
 
 from icedem.fragments import sizes_from_labels
 from icedem.io import iter_dump, read_break_events
-from icedem_testlib import lammps_error, lmp_command, mpirun_command, thermo
+from icedem_testlib import lammps_error, run_deck, thermo
 
 ROOT = Path(__file__).resolve().parents[2]
 EX = ROOT / "examples" / "glacier"
@@ -27,13 +27,11 @@ def test_reduced_glacier_calves_on_two_ranks(tmp_path):
                     "--sea-extent", "100", "-o", "tiny.data", "--params", "tiny.params"],
                    cwd=tmp_path, check=True, capture_output=True)
     shutil.copy(EX / "in.glacier", tmp_path)
-    cmd = [mpirun_command(), "-np", "2", lmp_command(), "-in", "in.glacier", "-nocite",
-           "-var", "data", "tiny.data", "-var", "params", "tiny.params", "-var", "settle",
-           "3000", "-var", "steps", "6000", "-var", "every", "1000"]
-    p = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=900,
-                       env={"OMP_NUM_THREADS": "1", **__import__("os").environ})
-    out = p.stdout + p.stderr
-    assert p.returncode == 0 and lammps_error(out) is None, out[-3000:]
+    res = run_deck(tmp_path / "in.glacier", tmp_path, nprocs=2, check=False, timeout=900,
+                   variables={"data": "tiny.data", "params": "tiny.params", "settle": 3000,
+                              "steps": 6000, "every": 1000})
+    out = res.output
+    assert res.returncode == 0 and lammps_error(out) is None, out[-3000:]
     assert "Lost atoms" not in out
 
     cols, rows = thermo(out)[-1]
