@@ -15,6 +15,7 @@ from pathlib import Path
 from icedem import elastic as E
 from icedem.io import read_log
 from icedem.runtime import run_deck
+from icedem.scene import deck_header
 
 
 class CPUTimer:
@@ -85,14 +86,8 @@ def run_lmp(deck, workdir, timeout=600):
     return out, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), wall
 
 
-LATTICE_HEADER = """dimension 2
-units si
-atom_style bpm/sphere
-boundary p p p
-newton on off
-comm_modify vel yes cutoff {cut!r}
-special_bonds lj 0 1 1 coul 1 1 1
-read_data data.lattice
+# a template: .format(cut=..., rho=...)
+LATTICE_HEADER = deck_header(boundary="p p p", cutoff="{cut!r}") + """read_data data.lattice
 set group all density/disc {rho!r}
 """
 

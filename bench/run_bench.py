@@ -23,11 +23,13 @@ import math
 import os
 import platform
 import re
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from icedem.io import read_log
+from icedem.runtime import run_deck
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -37,11 +39,11 @@ ROWS = ("Pair", "Bond", "Neigh", "Comm", "Modify", "Output", "Sync", "Other")
 
 def parse_log(text):
     """Loop time, steps, atoms, the timer rows (avg column) and checks of a LAMMPS log."""
-    m = re.search(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text, re.M)
-    if not m:
+    log = read_log(text)
+    if not log.loops:
         raise ValueError("no 'Loop time' line in the LAMMPS output:\n" + text[-3000:])
-    out = {"loop": float(m.group(1)), "procs": int(m.group(2)), "steps": int(m.group(3)),
-           "atoms": int(m.group(4))}
+    lp = log.loops[0]
+    out = {"loop": lp.seconds, "procs": lp.procs, "steps": lp.steps, "atoms": lp.atoms}
     for row in ROWS:
         r = re.search(rf"^{row}\s+\|([^\n]*)$", text, re.M)
         if r:
@@ -51,8 +53,7 @@ def parse_log(text):
                 # %CPU = CPU time / wall time of the section: CPU seconds are less
                 # sensitive to other jobs taking the cores than wall seconds
                 out["Bond_cpu"] = out[row] * float(cols[4]) / 100.0
-    c = re.search(r"^([\d.]+)% CPU use with", text, re.M)
-    out["cpu_pct"] = float(c.group(1)) if c else float("nan")
+    out["cpu_pct"] = log.cpu_use[0] if log.cpu_use else float("nan")
     b = re.search(r"^Neighbor list builds = (\d+)", text, re.M)
     out["builds"] = int(b.group(1)) if b else None
     nb = re.search(r"^\s*(\d+) bonds\s*$", text, re.M)
@@ -64,15 +65,11 @@ def parse_log(text):
 
 
 def run_case(style, nprocs, data, steps, workdir, lmp, mpirun):
-    cmd = [lmp, "-in", str(HERE / STYLES[style]), "-var", "data", str(data), "-var", "steps",
-           str(steps), "-nocite", "-log", "none"]
-    if nprocs > 1:
-        cmd = [mpirun, "-np", str(nprocs)] + cmd
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, env=env)
-    text = p.stdout + p.stderr
-    if p.returncode != 0 or re.search(r"^ERROR", text, re.M):
-        raise RuntimeError(f"{' '.join(cmd)} failed (rc={p.returncode}):\n{text[-3000:]}")
+    res = run_deck(HERE / STYLES[style], workdir, nprocs=nprocs, log="none", check=False,
+                   timeout=None, variables={"data": data, "steps": steps}, lmp=lmp, mpirun=mpirun)
+    text = res.output
+    if res.returncode != 0 or re.search(r"^ERROR", text, re.M):
+        raise RuntimeError(f"{' '.join(res.cmd)} failed (rc={res.returncode}):\n{text[-3000:]}")
     return parse_log(text)
 
 

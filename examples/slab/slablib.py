@@ -30,6 +30,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "creep"))
 
+from icedem.scene import deck_header  # noqa: E402
 from creeplib import (Params, bed_lines, bed_thermo, coordination_max, loop_time,  # noqa: E402
                       make_lattice, run_deck, thermo_table)
 
@@ -77,14 +78,7 @@ def deck(s: Slab, lat, geo):
     p = params(s)
     steps = int(round(s.T / p.dt))
     return f"""# slab on a slope: Glen creep against Nye (examples/slab)
-dimension 2
-units si
-atom_style bpm/sphere
-boundary p f p
-newton on off
-comm_modify vel yes cutoff 3.0
-special_bonds lj 0 1 1 coul 1 1 1
-read_data data.lat
+{deck_header(boundary="p f p", cutoff=3.0)}read_data data.lat
 set group all density/disc 1.0
 group bot type 2
 group mobile subtract all bot

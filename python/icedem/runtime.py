@@ -181,7 +181,7 @@ def run_deck(deck: str | os.PathLike, workdir: str | os.PathLike = ".", *, nproc
              inprocess: bool = False, name: str = "in.icedem", log: str | None = None,
              variables: Mapping[str, object] | None = None, timeout: float | None = 600,
              check: bool = True, args: Sequence[str] = (), env: Mapping[str, str] | None = None,
-             lmp: str | None = None) -> RunResult:
+             lmp: str | None = None, mpirun: str | None = None) -> RunResult:
     """Run a LAMMPS deck with ICEDEM: in process, or as ``lmp`` (serial or under mpirun).
 
     Parameters
@@ -214,6 +214,8 @@ def run_deck(deck: str | os.PathLike, workdir: str | os.PathLike = ".", *, nproc
         Environment of the subprocess (default: this one with OMP_NUM_THREADS=1).
     lmp : str, optional
         The lmp executable (default ``lmp_command()``, this environment's).
+    mpirun : str, optional
+        The mpirun executable (default ``mpirun_command()``).
 
     Returns
     -------
@@ -262,7 +264,7 @@ def run_deck(deck: str | os.PathLike, workdir: str | os.PathLike = ".", *, nproc
     else:
         cmd = [lmp or lmp_command(), "-in", str(path), "-nocite"] + (["-log", log] if log else []) + extra
         if nprocs > 1:
-            cmd = [mpirun_command(), "-np", str(nprocs)] + cmd
+            cmd = [mpirun or mpirun_command(), "-np", str(nprocs)] + cmd
         if env is None:
             env = dict(os.environ, OMP_NUM_THREADS="1")
         p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,

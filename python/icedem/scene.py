@@ -755,7 +755,8 @@ def write_data(path: str | os.PathLike, x: ArrayLike, radius: ArrayLike,
     return stats
 
 
-def deck_header(boundary: str = "p p p", cutoff: float | None = None, units: str = "si") -> str:
+def deck_header(boundary: str = "p p p", cutoff: float | str | None = None,
+                units: str = "si") -> str:
     """The settings every ICEDEM deck needs before ``read_data``.
 
     ``dimension 2``, ``atom_style bpm/sphere``, ``newton on off`` (bpm bonds
@@ -768,8 +769,9 @@ def deck_header(boundary: str = "p p p", cutoff: float | None = None, units: str
     ----------
     boundary : str, optional
         The ``boundary`` command's argument.
-    cutoff : float, optional
-        Ghost cutoff (``comm_modify ... cutoff``); default LAMMPS'.
+    cutoff : float or str, optional
+        Ghost cutoff (``comm_modify ... cutoff``): a number, or text such as
+        ``"${cut}"``; default LAMMPS'.
     units : str, optional
         LAMMPS units.
 
