@@ -5,12 +5,17 @@ A grounded, marine-terminating glacier front in 2D: a slab of ice of length
 L and thickness H resting on a flat bed at y = 0, ending in a vertical cliff
 at x = L, with an optional melt notch cut into the cliff at the water line.
 
-Discs: centres on a triangular lattice of spacing a, each moved by a random
-offset (uniform, +-jitter*a); radii grown until each disc touches its
-closest neighbour surface (no overlaps: a broken beam must not release an
-overlap), polydisperse.
-Beams: Delaunay edges of the centres with d <= C (r1 + r2) (Eq. 7), from
-icedem.lattice.delaunay_beams (scipy/Qhull).  Beam stiffness from Eq. 8
+Built with the scene layer (icedem.scene).  Discs: centres on a triangular
+lattice of spacing a, each moved by a random offset (uniform, +-jitter*a),
+except towards the bed and the back wall: the bed row sits flat at y = a/2
+and the first disc of every even row at x = a/2 (see build()); radii grown
+until each disc touches its closest neighbour surface or a wall (no
+overlaps: a broken beam must not release an overlap), polydisperse.
+Beams: Delaunay edges of the centres with d <= C (r1 + r2) (Eq. 7,
+icedem.scene.join_beams, scipy/Qhull), over the final cut.  The data file
+is written by icedem.scene.write_data, which checks that every disc has a
+beam and the bed, surface, cliff and back rows are bonded like the interior
+(the script prints their beams per disc).  Beam stiffness from Eq. 8
 inverted for the target Y and nu with the lattice's measured rho_b
 (icedem.moduli.beams_from_moduli); a random lattice is softer than Eq. 8
 (doc/moduli.md), so Y here is nominal.
@@ -21,7 +26,8 @@ time step from the axial critical step, the lattice geometry).
 
     make_glacier.py [--length 600] [--thickness 120] [--spacing 2.5] [--water 100]
                     [--notch-depth 40] [--notch-height 15] [--Y 1e9] [--nu 0.3]
-                    [--C 1.15] [--seed 2015] [-o glacier.data] [--params glacier.params]
+                    [--C 1.2] [--seed 2015] [--old-walls] [-o glacier.data]
+                    [--params glacier.params]
 """
 
 import argparse
