@@ -327,3 +327,13 @@ def test_read_log_agrees_with_lammps_logfile(run_dir):
     text = (wd / "log.file").read_text()
     assert [lp.seconds for lp in loop_times(text)] == [lp.seconds for lp in log.loops]
     assert log.last()["Step"][-1] == 30
+
+
+def test_fracture_generator_reproduces_tracked_bar(tmp_path):
+    """Same seed, same lattice: examples/fracture/make_lattice.py through the
+    scene layer writes the tracked data.bar byte for byte."""
+    fr = _fracture_make_lattice()
+    x, r, bonds = fr.lattice(40, 14, 2026)
+    fr.write(tmp_path / "data.bar", x, r, bonds)
+    assert (tmp_path / "data.bar").read_bytes() == \
+        (ROOT / "examples" / "fracture" / "data.bar").read_bytes()
