@@ -30,7 +30,7 @@ def plugin_path() -> str:
 # Submodules as attributes (``import icedem; icedem.runtime.lammps()``), imported
 # on first use so that ``import icedem`` stays cheap (no numpy/MDAnalysis/matplotlib).
 _SUBMODULES = ("analysis", "calibrate", "cli", "elastic", "fragments", "io", "lattice",
-               "moduli", "plot", "runtime")
+               "material", "moduli", "plot", "runtime", "scene")
 
 
 def __getattr__(name):
