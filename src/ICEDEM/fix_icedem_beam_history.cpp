@@ -18,6 +18,7 @@
 #include "update.h"
 
 #include "icedem_kernel.h"
+#include "icedem_internal_fix.h"
 #include "icedem_names.h"
 
 #include <algorithm>
@@ -866,23 +867,16 @@ void FixIcedemBeamHistory::read_data_section(char *keyword, int n, char *buf, ta
 }
 
 /* ----------------------------------------------------------------------
-   the history fix of this instance.  Made by the bond_style command, also
-   before the box exists (bond_style before read_data, so that read_data ...
-   fix ICEDEM_BEAM_HISTORY NULL IcedemBeams can fill it): LAMMPS allows only
-   a few fix styles before the box, so the box flag is raised for the moment
-   of its creation (this fix needs no box).
+   the history fix of this instance; made by the bond_style command, also
+   before the box exists (icedem_internal_fix.h)
 ------------------------------------------------------------------------- */
 
 FixIcedemBeamHistory *FixIcedemBeamHistory::get(LAMMPS *lmp, bool create)
 {
   auto fix = dynamic_cast<FixIcedemBeamHistory *>(lmp->modify->get_fix_by_id(ICEDEM::BEAM_HISTORY_ID));
   if (fix || !create) return fix;
-  const int box = lmp->domain->box_exist;
-  lmp->domain->box_exist = 1;
-  fix = dynamic_cast<FixIcedemBeamHistory *>(lmp->modify->add_fix(
-      fmt::format("{} all {}", ICEDEM::BEAM_HISTORY_ID, ICEDEM::BEAM_HISTORY_ID)));
-  lmp->domain->box_exist = box;
-  return fix;
+  return dynamic_cast<FixIcedemBeamHistory *>(ICEDEM::add_internal_fix(
+      lmp, fmt::format("{} all {}", ICEDEM::BEAM_HISTORY_ID, ICEDEM::BEAM_HISTORY_ID)));
 }
 
 void FixIcedemBeamHistory::want_events(bool on)

@@ -8,6 +8,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "icedem_names.h"
 #include "force.h"
 #include "memory.h"
 #include "neigh_list.h"
@@ -34,6 +35,7 @@ FixIcedemContactHistory::FixIcedemContactHistory(LAMMPS *lmp, int narg, char **a
   restart_global = 1;
   create_attribute = 1;
   maxexchange = 2 + 2 * maxc;
+  wd_section = 1;
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -190,6 +192,13 @@ void FixIcedemContactHistory::copy_arrays(int i, int j, int /*delflag*/)
 void FixIcedemContactHistory::set_arrays(int i)
 {
   hist[i][0] = 0.0;
+  if (datarow_of.empty() || i >= atom->nlocal) return;
+  auto it = datarow_of.find(atom->tag[i]);
+  if (it == datarow_of.end()) return;
+  const std::vector<double> &row = datarows[it->second];
+  memcpy(hist[i], &row[1], (row.size() - 1) * sizeof(double));
+  datarow_of.erase(it);
+  if (datarow_of.empty()) datarows.clear();
 }
 
 int FixIcedemContactHistory::pack_exchange(int i, double *buf)
@@ -243,4 +252,87 @@ double FixIcedemContactHistory::memory_usage()
 {
   return (double) atom->nmax * (1 + 2 * maxc) * sizeof(double) + (double) maxxi * sizeof(double) +
       (double) maxoffset * sizeof(int);
+}
+
+/* ----------------------------------------------------------------------
+   data files (LAMMPS' fix data sections): write_data writes section
+   IcedemContacts; read_data FILE fix ICEDEM_CONTACT_HISTORY NULL
+   IcedemContacts reads it, after pair_style icedem/contact (which makes this
+   fix).  One line per atom: ID, the number n of its springs, then n pairs
+   (partner ID, xi) at full precision.
+------------------------------------------------------------------------- */
+
+void FixIcedemContactHistory::write_data_section_size(int /*mth*/, int &nx, int &ny)
+{
+  nx = atom->nlocal;
+  ny = 2 + 2 * maxc;
+}
+
+void FixIcedemContactHistory::write_data_section_pack(int /*mth*/, double **buf)
+{
+  for (int i = 0; i < atom->nlocal; i++) {
+    buf[i][0] = ubuf(atom->tag[i]).d;
+    const int nh = static_cast<int>(hist[i][0]);
+    buf[i][1] = nh;
+    for (int k = 0; k < 2 * nh; k++) buf[i][2 + k] = hist[i][1 + k];
+  }
+}
+
+void FixIcedemContactHistory::write_data_section_keyword(int /*mth*/, FILE *fp)
+{
+  utils::print(fp, "\n{} # id n partner1 xi1 ...: tangential friction springs (read_data FILE "
+               "fix {} NULL {})\n\n", ICEDEM::CONTACT_DATA_SECTION, id,
+               ICEDEM::CONTACT_DATA_SECTION);
+}
+
+void FixIcedemContactHistory::write_data_section(int /*mth*/, FILE *fp, int n, double **buf,
+                                                 int /*index*/)
+{
+  for (int k = 0; k < n; k++) {
+    const int nh = static_cast<int>(buf[k][1]);
+    std::string line = fmt::format("{} {}", (tagint) ubuf(buf[k][0]).i, nh);
+    for (int c = 0; c < nh; c++)
+      line += fmt::format(" {} {:.17g}", (tagint) buf[k][2 + 2 * c], buf[k][3 + 2 * c]);
+    utils::print(fp, "{}\n", line);
+  }
+}
+
+bigint FixIcedemContactHistory::read_data_skip_lines(char * /*keyword*/)
+{
+  return atom->natoms;    // one line per atom (read_data of a single file)
+}
+
+void FixIcedemContactHistory::read_data_section(char *keyword, int n, char *buf,
+                                                tagint id_offset)
+{
+  for (int k = 0; k < n; k++) {
+    char *next = strchr(buf, '\n');
+    if (next) *next = '\0';
+    const auto words = utils::split_words(utils::trim_comment(buf));
+    if (words.size() < 2)
+      error->all(FLERR, "read_data: a line of section {} needs at least ID and n: '{}'",
+                 keyword, buf);
+    const tagint id = utils::tnumeric(FLERR, words[0], false, lmp) + id_offset;
+    const int nh = utils::inumeric(FLERR, words[1], false, lmp);
+    if (nh < 0 || (int) words.size() != 2 + 2 * nh)
+      error->all(FLERR, "read_data: section {}: atom {} needs 2 + 2 n = {} values, has {}",
+                 keyword, id, 2 + 2 * nh, words.size());
+    if (nh > maxc)
+      error->all(FLERR, "read_data: section {}: atom {} has {} springs, more than pair_style "
+                 "icedem/contact max/contacts {}", keyword, id, nh, maxc);
+    const int i = atom->map(id);
+    if (i >= 0 && i < atom->nlocal) {
+      std::vector<double> row(2 + 2 * nh);
+      row[0] = (double) id;
+      row[1] = nh;
+      for (int c = 0; c < nh; c++) {
+        row[2 + 2 * c] = (double) (utils::tnumeric(FLERR, words[2 + 2 * c], false, lmp) + id_offset);
+        row[3 + 2 * c] = utils::numeric(FLERR, words[3 + 2 * c], false, lmp);
+      }
+      memcpy(hist[i], &row[1], (row.size() - 1) * sizeof(double));
+      datarow_of[id] = (int) datarows.size();
+      datarows.push_back(std::move(row));
+    }
+    buf = next + 1;
+  }
 }

@@ -14,6 +14,9 @@ FixStyle(ICEDEM_CONTACT_HISTORY,FixIcedemContactHistory);
 
 #include "fix.h"
 
+#include <unordered_map>
+#include <vector>
+
 namespace LAMMPS_NS {
 
 // Internal fix created by pair_style icedem/contact when a type pair has
@@ -56,6 +59,15 @@ class FixIcedemContactHistory : public Fix {
   int maxsize_restart() override;
   double memory_usage() override;
 
+  // data files: section IcedemContacts, one line per atom: ID, number of
+  // springs, then (partner ID, xi) for each
+  void write_data_section_size(int, int &, int &) override;
+  void write_data_section_pack(int, double **) override;
+  void write_data_section_keyword(int, FILE *) override;
+  void write_data_section(int, FILE *, int, double **, int) override;
+  void read_data_section(char *, int, char *, tagint) override;
+  bigint read_data_skip_lines(char *) override;
+
   // xi of the contacts of list entry ii (indexed like firstneigh[i])
   double *xi_of(int ii) { return xi + offset[ii]; }
   bool aligned() const { return valid; }
@@ -70,6 +82,10 @@ class FixIcedemContactHistory : public Fix {
   bigint maxxi;
   int maxoffset;
   bool valid;       // xi matches the current neighbour list
+  // rows read from a data file: read_data resets the new atoms' per-atom data
+  // (set_arrays) after its sections, so set_arrays() puts them back
+  std::vector<std::vector<double>> datarows;    // (ID, n, partner, xi, ...)
+  std::unordered_map<tagint, int> datarow_of;
 };
 
 }    // namespace LAMMPS_NS

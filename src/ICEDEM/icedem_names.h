@@ -19,6 +19,9 @@ constexpr const char *BEAM_DATA_SECTION = "IcedemBeams";
 // internal fix of pair_style icedem/contact: the tangential friction springs
 constexpr const char *CONTACT_HISTORY_ID = "ICEDEM_CONTACT_HISTORY";
 
+// its data-file section (read_data FILE fix ICEDEM_CONTACT_HISTORY NULL IcedemContacts)
+constexpr const char *CONTACT_DATA_SECTION = "IcedemContacts";
+
 // What the 5th coefficient of bond_style icedem/beam limits is
 // ICEDEM::BreakMeasure of icedem_kernel.h (MEASURE_NONE, _ENERGY, _STRAIN, _STRESS).
 

@@ -19,6 +19,7 @@
 #include "error.h"
 #include "fix.h"
 #include "fix_icedem_contact_history.h"
+#include "icedem_internal_fix.h"
 #include "icedem_names.h"
 #include "force.h"
 #include "memory.h"
@@ -121,6 +122,11 @@ void PairIcedemContact::settings(int narg, char **arg)
     } else
       error->all(FLERR, "Unknown pair_style icedem/contact keyword: {}", arg[iarg]);
   }
+  // the contact history, made now (also before the box: pair_style before
+  // read_data ... fix ICEDEM_CONTACT_HISTORY NULL IcedemContacts); init_style
+  // removes it again when no type pair has friction
+  if (!modify->get_fix_by_id(HISTORY_ID))
+    ICEDEM::add_internal_fix(lmp, fmt::format("{} all {} {}", HISTORY_ID, HISTORY_ID, maxcontacts));
 }
 
 /* ----------------------------------------------------------------------

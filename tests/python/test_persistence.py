@@ -304,3 +304,55 @@ def test_bond_style_again_keeps_the_reference_state(tmp_path):
     e1, e2 = thermo(out)[-2][1][-1][1], thermo(out)[-1][1][-1][1]
     assert e1 > 1.0 and e2 == e1
     np.testing.assert_array_equal(_forces(tmp_path / "dump.1"), _forces(tmp_path / "dump.2"))
+
+
+def test_data_file_keeps_friction_springs(tmp_path):
+    """With friction, the tangential springs of the contacts (fix ICEDEM_CONTACT_HISTORY)
+    travel in section IcedemContacts: after read_data the forces and torques are those
+    of the written state to 1e-12, and without the section they are not."""
+    write_lattice(tmp_path / "data.lat", 12, 12, periodic=True, seed=3, vscale=0.6, wscale=2.0)
+    styles = """pair_style icedem/contact
+pair_coeff * * 100.0 0.2 friction 0.5 50.0 0.1
+bond_style icedem/beam
+bond_coeff 1 100.0 10.0 0.5 0.05 0.02
+"""
+    deck = deck_header(boundary="p p p", cutoff=3.0) + "read_data data.lat\n" \
+        "set group all density/disc 1.0\n" + styles + """fix 1 all icedem/nve
+timestep 0.005
+run 300
+write_data w.data
+""" + _force_dump("dump.w") + "run 0\n"
+    run_lmp(deck, tmp_path, name="in.fw", timeout=120)
+    text = (tmp_path / "w.data").read_text()
+    assert "\nIcedemContacts" in text
+    lines = text.split("\nIcedemContacts", 1)[1].splitlines()[2:]
+    lines = lines[:lines.index("")] if "" in lines else lines    # up to the next section
+    springs = sum(int(ln.split()[1]) for ln in lines)
+    assert springs > 10    # contacts with a loaded tangential spring
+    read = """pair_style icedem/contact
+bond_style icedem/beam
+read_data w.data fix ICEDEM_BEAM_HISTORY NULL IcedemBeams {contacts}
+fix 1 all icedem/nve
+"""
+    fw = _forces(tmp_path / "dump.w")
+    scale = np.abs(fw[:, 1:]).max()
+    res = {}
+    for name, contacts in (("with", "fix ICEDEM_CONTACT_HISTORY NULL IcedemContacts"),
+                           ("without", "")):
+        data = "w.data"
+        if not contacts:    # the same file without its IcedemContacts section
+            keep, skip = [], False
+            for ln in text.splitlines():
+                if ln[:1].isalpha():    # a section keyword line
+                    skip = ln.startswith("IcedemContacts")
+                if not skip:
+                    keep.append(ln)
+            (tmp_path / "nocontacts.data").write_text("\n".join(keep) + "\n")
+            data = "nocontacts.data"
+        d = deck_header(boundary="p p p", cutoff=3.0) + \
+            read.format(contacts=contacts).replace("w.data", data) + _force_dump(f"dump.{name}") \
+            + "run 0\n"
+        run_lmp(d, tmp_path, nprocs=2, name=f"in.{name}", timeout=120)
+        res[name] = _forces(tmp_path / f"dump.{name}")
+    np.testing.assert_allclose(res["with"][:, 1:], fw[:, 1:], rtol=0, atol=1e-12 * scale)
+    assert np.abs(res["without"][:, 1:] - fw[:, 1:]).max() > 1e-6 * scale
