@@ -35,7 +35,7 @@ FixIcedemContactHistory::FixIcedemContactHistory(LAMMPS *lmp, int narg, char **a
   restart_global = 1;
   create_attribute = 1;
   maxexchange = 2 + 2 * maxc;
-  wd_section = 1;
+  wd_section = 0;    // the pair style turns the data section on once friction is in use
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);

@@ -67,6 +67,8 @@ class FixIcedemContactHistory : public Fix {
   void write_data_section(int, FILE *, int, double **, int) override;
   void read_data_section(char *, int, char *, tagint) override;
   bigint read_data_skip_lines(char *) override;
+  // write the section only when some type pair has friction (pair init_style)
+  void data_section(bool on) { wd_section = on ? 1 : 0; }
 
   // xi of the contacts of list entry ii (indexed like firstneigh[i])
   double *xi_of(int ii) { return xi + offset[ii]; }

@@ -227,6 +227,7 @@ void PairIcedemContact::init_style()
       history = dynamic_cast<FixIcedemContactHistory *>(modify->add_fix(
           fmt::format("{} all {} {}", HISTORY_ID, HISTORY_ID, maxcontacts)));
     if (!history) error->all(FLERR, "pair_style icedem/contact could not create its history fix");
+    history->data_section(true);
   }
 
   // largest radius per type: atoms present, and discs that fix pour/deposit
