@@ -494,14 +494,7 @@ def test_fix_deposit_into_empty_box(tmp_path):
     insertions with overlaps (near 0.7 < 1.0) the forces are those of all
     overlapping pairs.  Run as a subprocess with a timeout: an earlier version
     hung in init_style here (fix deposit's extract() resets its type argument)."""
-    deck = """dimension 2
-units si
-atom_style bpm/sphere
-boundary p p p
-newton on off
-comm_modify vel yes
-special_bonds lj 0 1 1 coul 1 1 1
-region box block 0 5 0 5 -0.5 0.5
+    deck = deck_header(boundary="p p p") + """region box block 0 5 0 5 -0.5 0.5
 create_box 1 box
 pair_style icedem/contact
 pair_coeff 1 1 100.0 0.5
@@ -536,14 +529,7 @@ run 0
 
 def test_fix_pour_cutoff(tmp_path):
     """fix pour (2d, diam one 0.8) into an empty box: cutoff 0.4 + 0.4, not 0."""
-    deck = """dimension 2
-units si
-atom_style bpm/sphere
-boundary p f p
-newton on off
-comm_modify vel yes
-special_bonds lj 0 1 1 coul 1 1 1
-region box block 0 10 0 10 -0.5 0.5
+    deck = deck_header(boundary="p f p") + """region box block 0 10 0 10 -0.5 0.5
 create_box 1 box
 region ins block 1 9 5 9 -0.5 0.5
 pair_style icedem/contact

@@ -215,14 +215,7 @@ thermo_modify format float %.17g
 run 0
 write_data lattice.data
 """
-    reread = """dimension 2
-units si
-atom_style bpm/sphere
-boundary s s p
-newton on off
-comm_modify vel yes cutoff {cut}
-special_bonds lj 0 1 1 coul 1 1 1
-bond_style icedem/beam
+    reread = deck_header(boundary="s s p", cutoff="{cut}") + """bond_style icedem/beam
 pair_style zero 1.0
 read_data {data}
 pair_coeff * *

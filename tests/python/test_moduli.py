@@ -16,7 +16,7 @@ from icedem import elastic as E
 from icedem.calibrate import CalibrationError, calibrate, save_calibration
 from icedem.lattice import delaunay_beams, delaunay_beams_periodic, random_disc_packing
 from icedem.moduli import beams_from_moduli, moduli_from_beams
-from icedem_testlib import lammps
+from icedem_testlib import deck_header, lammps
 
 KS, KB = 1.0, 0.3
 
@@ -84,14 +84,7 @@ def test_random_packing_deterministic_and_dense():
 # affine deformation vs Eq. 8
 # ---------------------------------------------------------------------------
 
-DECK_AFFINE = """dimension 2
-units si
-atom_style bpm/sphere
-boundary p p p
-newton on off
-comm_modify vel yes cutoff {cut}
-special_bonds lj 0 1 1 coul 1 1 1
-read_data {data}
+DECK_AFFINE = deck_header(boundary="p p p", cutoff="{cut}") + """read_data {data}
 set group all density/disc 1.0
 bond_style icedem/beam break no
 bond_coeff 1 {ks} {kb} 0.0 0.0 1.0
