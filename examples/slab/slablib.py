@@ -219,18 +219,27 @@ def run(s: Slab, workdir):
 
 
 # ----------------------------------------------------------------------------
-# comparison with the interior-layer calibration (examples/creep, glen.py --interior)
+# comparison with the interior-layer calibration (studies/creep-glen, glen.py --interior)
 
-INTERIOR_JSON = HERE.parent / "creep" / "results" / "interior_m1.json"
+# the results of the creep study, one file keyed by run tag; "interior_m1" is the calibration
+INTERIOR_JSON = HERE.parents[1] / "studies" / "creep-glen" / "results.json"
+INTERIOR_KEY = "interior_m1"
 
 
 def interior_calibration(path=INTERIOR_JSON, skip="1_1"):
     """Glen law of the interior layers of the creep calibration block (layers next to the
     frozen floor and the platen excluded: skip "1_1"), and the floor-layer factors
     f_k = (rate of layer k above the frozen floor) / (interior rate) per stress level.
-    Returns dict(A3 (n = 3 fixed), prefactor and n of the free fit, tau, f1, f2)."""
+    Returns dict(A3 (n = 3 fixed), prefactor and n of the free fit, tau, f1, f2).
+    Accepts a glen.py result (dict), or a JSON file holding one result or the study's
+    results.json (then its "interior_m1" entry)."""
     import json
-    r = json.loads(Path(path).read_text())
+    if isinstance(path, dict):
+        r = path
+    else:
+        r = json.loads(Path(path).read_text())
+        if "interior" not in r:
+            r = r[INTERIOR_KEY]
     f = r["interior"][skip]
     tau = np.array([row["tau"] for row in r["rows"]])
     lay = np.array([row["layers"][skip]["layer"] for row in r["rows"]])
@@ -268,7 +277,7 @@ def deviations(u, u_pred):
 
 
 def compare_interior(res, cal):
-    """All comparisons of one slab result (results/slab_ny*.json) with the interior calibration."""
+    """All comparisons of one slab result (studies/slab-nye/results.json, keys slab_ny*) with the interior calibration."""
     h = float(res["z"][1] - res["z"][0])
     tau, u = res["tau_layers"], res["u"]
     f1 = floor_factor(cal, res["tau_b"], 1)

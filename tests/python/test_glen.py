@@ -7,7 +7,7 @@ nu = nu0 (E/E_c)^m with m = 1 and re-creation of stress-free beams make it
 flow; the steady shear rate is the slope of gamma(t) after the elastic
 transient.  The mean-field prediction is n = 2m + 1 = 3.
 
-Assertions (numbers from the full benchmark in examples/creep/README.md):
+Assertions (numbers from the full benchmark in studies/creep-glen/README.md):
 - the rate grows monotonically with tau, every level by much more than its error;
 - the fitted exponent n (weighted least squares of log rate vs log tau) is within
   3 +- 0.5, and its standard error is below 0.25 (so the test resolves n; a
@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "examples" / "creep"))
+sys.path.insert(0, str(ROOT / "examples" / "creep"))   # creeplib: the scene of the example
 
 from creeplib import (Params, creep_deck, glen_fit, make_lattice, run_deck,  # noqa: E402
                       steady_rate, thermo_table)

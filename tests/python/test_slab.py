@@ -16,7 +16,7 @@ deviation of 5.6 % (whole-block A; 6.9 % and 5.6 % for the interior A) only at
 47 and 63 mobile rows; the deficit
 here is the basal layer (between the frozen row and the first mobile row),
 which shears at about half the calibrated rate, a loss of about 2h/H = 13 % of
-u_s (examples/slab/README.md).  Tolerances therefore:
+u_s (studies/slab-nye/README.md).  Tolerances therefore:
 - u_s within 20 % of Nye with the calibrated A, n (a linear law with the same
   basal rate would give twice the Nye n = 3 surface velocity, a 100 % error);
 - normalised shape within 0.15 of the n = 3 shape (measured 0.116, expected
@@ -31,7 +31,7 @@ Checked to fail: the same run with a linear creep law (m = 0, nu0 = 0.003,
 about the same rate at tau = 0.1) gives shape deviation 0.305, fitted n = 1.0
 and u_s / Nye = 1.21.
 
-Against the interior-layer calibration (examples/creep/results/interior_m1.json,
+Against the interior-layer calibration (studies/creep-glen/results.json["interior_m1"],
 glen.py --interior: A = 0.00790 with n = 3, the layer next to the frozen floor at
 f1 = 0.54 of the interior rate):
 - the basal layer of the slab (frozen row to first mobile row) creeps at f1 of the

@@ -25,12 +25,26 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+HERE = Path(__file__).resolve().parent
+# the scene library stays with the example it generates (examples/creep)
+sys.path.insert(0, str(HERE.parents[1] / "examples" / "creep"))
 from creeplib import (Params, a_fixed_n, creep_deck, glen_fit, layer_rates,  # noqa: E402
                       loop_time, make_lattice, rate_deck, read_rows, run_deck, steady_rate,
                       thermo_table)
 
-HERE = Path(__file__).resolve().parent
+# all results of the study in one file, a dict keyed by run tag (the former
+# results/<tag>.json files: m1, interior_m1_s5_bedrot, fastslow, scaling, ...)
+RESULTS = HERE / "results.json"
+
+
+def load_results():
+    return json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
+
+
+def save_result(tag, res):
+    d = load_results()
+    d[tag] = res
+    RESULTS.write_text(json.dumps(dict(sorted(d.items())), indent=1) + "\n")
 TAUS = [0.02, 0.032, 0.05, 0.08, 0.125, 0.2]
 GMAX = 0.03      # end of the steady window (total shear strain; tertiary creep beyond ~0.05)
 # mean E/E_c of the beams at tau (measured: about 0.01 at tau = 0.1, ~ tau^2)
@@ -115,8 +129,7 @@ def series(m, scaled, taus, T, nu0=None, nu_target=0.005, workers=2, tag=None, r
                params={k: v for k, v in vars(base).items() if k not in ("nu0", "extra")})
     if want_rows:
         res["interior"] = interior_fits(res)
-    (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / f"{tag}.json").write_text(json.dumps(res, indent=1))
+    save_result(tag, res)
     print_series(res)
     if want_rows:
         print_interior(res)
@@ -194,13 +207,12 @@ def fastslow(m=1.0, workers=2, only=None):
 
     with ThreadPoolExecutor(workers) as ex:
         rows = list(ex.map(one, cases))
-    old = HERE / "results" / "fastslow.json"
-    if only is not None and old.exists():        # keep the cases not rerun
-        keep = [r for r in json.loads(old.read_text())["rows"] if r["name"] not in only]
+    old = load_results().get("fastslow")
+    if only is not None and old is not None:     # keep the cases not rerun
+        keep = [r for r in old["rows"] if r["name"] not in only]
         rows = sorted(keep + rows, key=lambda r: -r["rate"])
     res = dict(m=m, nu0=p.nu0, rows=rows)
-    (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / "fastslow.json").write_text(json.dumps(res))
+    save_result("fastslow", res)
     for r in rows:
         tau = np.array(r["tau"])
         k = int(np.argmax(tau))
@@ -228,7 +240,7 @@ def scaling(res):
     lat = make_lattice(p)
     # shear modulus: slope of tau(gamma) of the medium-rate run (gamma_dot = 1e-3: creep has little
     # time to act there) between gamma = 0.002 and 0.008
-    fs = json.loads((HERE / "results" / "fastslow.json").read_text())
+    fs = load_results()["fastslow"]
     fast = [r for r in fs["rows"] if r["name"] == "medium"][0]
     g, tt = np.array(fast["gamma"]), np.array(fast["tau"])
     sel = (g >= 0.002) & (g <= 0.008)
@@ -320,7 +332,7 @@ def main():
     ap.add_argument("--only", type=str, default=None, help="fastslow: rerun only these cases")
     ap.add_argument("--interior", action="store_true",
                     help="also write row centres of mass and fit the interior layers' rates "
-                         "(results/interior_m<M>[_ny<NY>].json)")
+                         "(results.json key interior_m<M>[_ny<NY>])")
     ap.add_argument("--ny", type=int, default=None, help="rows of the block (default 16)")
     ap.add_argument("--nx", type=int, default=None, help="discs per row (default 24); tag suffix _nx<NX>")
     ap.add_argument("--bed-rotate", action="store_true",
@@ -334,23 +346,23 @@ def main():
         plot_fastslow(res, HERE / "fastslow.png")
         return
     if a.report:
-        results = [json.loads(f.read_text()) for f in sorted((HERE / "results").glob("m*.json"))]
+        allres = load_results()
+        results = [allres[k] for k in sorted(allres) if k.startswith("m")]
         for r in results:
             print_series(r)
-        for f in sorted((HERE / "results").glob("interior_*.json")):
-            r = json.loads(f.read_text())
+        for k in sorted(k for k in allres if k.startswith("interior_")):
+            r = allres[k]
             print_series(r)
             print_interior(r)
         plot_glen(results, HERE / "glen.png")
         m1 = [r for r in results if r["tag"] == "m1"]
         if m1:
             sc = scaling(m1[0])
-            (HERE / "results" / "scaling.json").write_text(json.dumps(sc, indent=1))
+            save_result("scaling", sc)
             for k, v in sc.items():
                 print(f"{k:>16} = {v:.4g}" if v is not None else f"{k:>16} = -")
-        fs = HERE / "results" / "fastslow.json"
-        if fs.exists():
-            plot_fastslow(json.loads(fs.read_text()), HERE / "fastslow.png")
+        if "fastslow" in allres:
+            plot_fastslow(allres["fastslow"], HERE / "fastslow.png")
         return
     taus = [float(s) for s in a.taus.split(",")]
     tag = a.tag

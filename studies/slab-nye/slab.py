@@ -1,30 +1,59 @@
 """Slab-on-a-slope creep benchmark: runs and the profile plot.
 
-    python slab.py --ny 16              # one slab (results/slab_ny16.json, runs/ny16/)
-    python slab.py --report             # slab_profile.png from all results/*.json
-    python slab.py --interior           # compare every results/*.json with the interior-layer
-                                        # calibration of examples/creep (glen.py --interior),
+    python slab.py --ny 16              # one slab (results.json key slab_ny16, runs/ny16/)
+    python slab.py --report             # slab_profile.png from all results in results.json
+    python slab.py --interior           # compare every slab result with the interior-layer
+                                        # calibration of studies/creep-glen (glen.py --interior),
                                         # store it in the JSON, print the tables, plot
     python slab.py --ny 48 --seed 2 --bed-rotate   # variants: lattice seed, rotating bed row
     python slab.py --variants           # bed condition x seeds: per-seed and seed-averaged
-                                        # deviations (results/variants.json)
+                                        # deviations (results.json key variants)
     python slab.py --seeds              # N = 47, rotating bed: seed-averaged profile vs Nye for
                                         # the seed-averaged A, bootstrap over slab and
-                                        # calibration seeds (results/seeds.json)
+                                        # calibration seeds (results.json key seeds)
 
-See README.md; the scene and the analysis are in slablib.py.
+All numbers go into one file, results.json: a dict keyed by the former per-run
+file stems (slab_ny48_s2_bedrot, variants, seeds, ...).  The interior calibrations
+are read from studies/creep-glen/results.json.
+
+See README.md; the scene and the analysis are in examples/slab/slablib.py.
 """
 
 import argparse
+import fnmatch
 import json
 import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
 
-from slablib import Slab, compare_interior, deviations, interior_calibration, run
-
 HERE = Path(__file__).resolve().parent
+# the scene library stays with the example it generates (examples/slab)
+sys.path.insert(0, str(HERE.parents[1] / "examples" / "slab"))
+from slablib import Slab, compare_interior, deviations, interior_calibration, run  # noqa: E402
+
+RESULTS = HERE / "results.json"
+CREEP_RESULTS = HERE.parent / "creep-glen" / "results.json"
+
+
+def load_results(path=RESULTS):
+    return json.loads(Path(path).read_text()) if Path(path).exists() else {}
+
+
+def save_results(d):
+    RESULTS.write_text(json.dumps(dict(sorted(d.items())), indent=1) + "\n")
+
+
+def save_result(key, res):
+    d = load_results()
+    d[key] = res
+    save_results(d)
+
+
+def matching(d, pattern):
+    """(key, value) of the results whose key matches the glob pattern, sorted by key."""
+    return [(k, d[k]) for k in sorted(d) if fnmatch.fnmatchcase(k, pattern)]
 
 
 def main():
@@ -62,21 +91,22 @@ def main():
                + ("_bedrot" if a.bed_rotate else ""))
         wd = HERE / "runs" / tag
         res, _ = run(s, wd)
-        (HERE / "results").mkdir(exist_ok=True)
-        (HERE / "results" / f"slab_{tag}.json").write_text(json.dumps(res, indent=1))
+        save_result(f"slab_{tag}", res)
         print(f"{tag}: max |u - Nye(A_cal)|/u_s = {res['dev_cal']:.3f}, u_s/Nye = {res['surface_ratio_cal']:.3f}, "
               f"fit n = {res['fit']['n']:.2f} A = {res['fit']['A']:.3g}, shape dev n=3 {res['shape_dev_n3']:.3f} n=1 {res['shape_dev_n1']:.3f} (dev {res['dev_fit']:.3f}), "
               f"loop {res['loop_s']:.0f} s")
     report()
 
 
-def result_files():
-    """The main series: lattice seed 1, 24 discs wide, frozen bed row (files slab_ny<NY>.json)."""
-    return sorted((f for f in (HERE / "results").glob("slab_ny*.json") if f.stem[len("slab_ny"):].isdigit()),
-                  key=lambda f: json.loads(f.read_text())["ny"])
+def main_series(d=None):
+    """The main series: lattice seed 1, 24 discs wide, frozen bed row (keys slab_ny<NY>)."""
+    d = load_results() if d is None else d
+    return sorted(((k, r) for k, r in matching(d, "slab_ny*") if k[len("slab_ny"):].isdigit()),
+                  key=lambda kr: kr[1]["ny"])
 
 
-CREEP_RESULTS = HERE.parent / "creep" / "results"
+def _seed(key):
+    return int(key.split("_s")[1].split("_")[0])
 CAL_SEED = 1          # lattice seed of the main calibration block (examples/creep)
 
 
@@ -87,22 +117,23 @@ def calibrations():
     f1(tau) over all rotating-bed calibration blocks found (seeds 1 and
     interior_m1_s<SEED>_bedrot.json), with the seed-to-seed standard deviation of A;
     "rot_nx48": a 48-disc-wide block (interior_m1_nx48_bedrot.json, seed 1, rotating bed)."""
-    cals = {"frozen": interior_calibration(CREEP_RESULTS / "interior_m1.json")}
-    rot = CREEP_RESULTS / "interior_m1_bedrot.json"
-    if rot.exists():
+    creep = load_results(CREEP_RESULTS)
+    cals = {"frozen": interior_calibration(creep["interior_m1"])}
+    rot = creep.get("interior_m1_bedrot")
+    if rot is not None:
         cals["rot"] = interior_calibration(rot)
-        more = sorted(CREEP_RESULTS.glob("interior_m1_s*_bedrot.json"))
+        more = matching(creep, "interior_m1_s*_bedrot")
         if more:
-            cs = [cals["rot"]] + [interior_calibration(f) for f in more]
+            cs = [cals["rot"]] + [interior_calibration(r) for _, r in more]
             A = np.array([c["A3"] for c in cs])
             cals["rot_avg"] = dict(cs[0], A3=float(A.mean()), A3_each=A.tolist(),
                                    A3_sd_rel=float(A.std(ddof=1) / A.mean()),
                                    f1=np.mean([c["f1"] for c in cs], axis=0).tolist(),
                                    f2=np.mean([c["f2"] for c in cs], axis=0).tolist(),
                                    f1_each=[c["f1"] for c in cs],
-                                   seeds=[CAL_SEED] + [int(f.stem.split("_s")[1].split("_")[0]) for f in more])
-    wide = CREEP_RESULTS / "interior_m1_nx48_bedrot.json"
-    if wide.exists():          # 48 discs per row, seed 1, rotating bed
+                                   seeds=[CAL_SEED] + [_seed(k) for k, _ in more])
+    wide = creep.get("interior_m1_nx48_bedrot")
+    if wide is not None:          # 48 discs per row, seed 1, rotating bed
         cals["rot_nx48"] = interior_calibration(wide)
     return cals
 
@@ -124,8 +155,7 @@ def variants():
               f"free fit {c['prefactor']:.4g} tau^{c['n']:.3f}, "
               f"f1(tau) = {', '.join(f'{v:.2f}' for v in c['f1'])}{extra}")
     groups = {}
-    for f in sorted((HERE / "results").glob("slab_ny*.json")):
-        r = json.loads(f.read_text())
+    for _, r in matching(load_results(), "slab_ny*"):
         bed = "rot" if r["slab"].get("bed_rotate", False) else "frozen"
         if bed in cals:
             groups.setdefault((r["ny"], r["nx"], bed), []).append(r)
@@ -174,8 +204,8 @@ def variants():
               f"{a['surface_ratio']:.3f} | {100 * a['max']:.1f} % ({a['row']}) | {100 * a['rms']:.1f} % | "
               f"{sd(a['sd_surface_ratio'])} | {sd(a['sd_max'])} | {b['surface_ratio']:.3f} | "
               f"{100 * b['max']:.1f} % ({b['row']}) |")
-    (HERE / "results" / "variants.json").write_text(json.dumps(dict(
-        calibrations={k: {kk: vv for kk, vv in c.items()} for k, c in cals.items()}, groups=out), indent=1))
+    save_result("variants", dict(
+        calibrations={k: {kk: vv for kk, vv in c.items()} for k, c in cals.items()}, groups=out))
 
 
 def seed_statistics(ny=48, nx=24, nboot=20000, rng_seed=12345):
@@ -188,13 +218,13 @@ def seed_statistics(ny=48, nx=24, nboot=20000, rng_seed=12345):
     mobile rows, row, rms, u_s / Nye).  Same with the calibrations' mean floor-layer factor
     f1 at tau_b on the first layer.  Bootstrap: slab seeds and calibration seeds resampled
     independently with replacement (nboot times); standard errors = sd of the replicates."""
-    cal_files = [CREEP_RESULTS / "interior_m1_bedrot.json"] + sorted(
-        CREEP_RESULTS.glob("interior_m1_s*_bedrot.json"), key=lambda f: int(f.stem.split("_s")[1].split("_")[0]))
-    cal_seeds = [CAL_SEED] + [int(f.stem.split("_s")[1].split("_")[0]) for f in cal_files[1:]]
-    cs = [interior_calibration(f) for f in cal_files]
+    creep = load_results(CREEP_RESULTS)
+    cal_runs = [("interior_m1_bedrot", creep["interior_m1_bedrot"])] + sorted(
+        matching(creep, "interior_m1_s*_bedrot"), key=lambda kr: _seed(kr[0]))
+    cal_seeds = [CAL_SEED] + [_seed(k) for k, _ in cal_runs[1:]]
+    cs = [interior_calibration(r) for _, r in cal_runs]
     rs = []
-    for f in (HERE / "results").glob(f"slab_ny{ny}*bedrot.json"):
-        r = json.loads(f.read_text())
+    for _, r in matching(load_results(), f"slab_ny{ny}*bedrot"):
         if r["nx"] == nx and r["ny"] == ny and r["slab"].get("bed_rotate", False):
             rs.append(r)
     rs.sort(key=lambda r: r["slab"]["seed"])
@@ -267,7 +297,7 @@ def seed_statistics(ny=48, nx=24, nboot=20000, rng_seed=12345):
                         boot_max_rows_4_up=summ(d_interior)),
                nye_floor1=dict(devf, boot_max=summ(bootf["max"]), boot_rms=summ(bootf["rms"]),
                                boot_surface_ratio=summ(bootf["surface_ratio"])))
-    (HERE / "results" / "seeds.json").write_text(json.dumps(out, indent=1))
+    save_result("seeds", out)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -316,11 +346,11 @@ def interior():
     print(f"interior calibration (skip {cal['skip']}): A = {cal['A3']:.5f} (n = 3), free fit "
           f"{cal['prefactor']:.4g} tau^{cal['n']:.3f}; whole block A = {cal['A3_whole']:.5f}")
     rows = []
-    for f in result_files():
-        r = json.loads(f.read_text())
+    d = load_results()
+    for k, r in main_series(d):
         r["interior"] = compare_interior(r, cal)
-        f.write_text(json.dumps(r, indent=1))
         rows.append(r)
+    save_results(d)
     print("| rows N (+1 bed) | H | u_s / Nye | max dev (row) | rms dev | max dev, bed at row 1 | free-fit law: max dev "
           "| with floor layer f1: u_s / Nye | max dev (row) | basal rate / interior law | f1 |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -352,10 +382,9 @@ def report():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    files = result_files()
+    files = main_series()
     fig, axs = plt.subplots(1, 2, figsize=(10, 5))
-    for k, f in enumerate(files):
-        r = json.loads(f.read_text())
+    for k, (_, r) in enumerate(files):
         z = np.array(r["z"]) / r["H"]
         u = np.array(r["u"])
         c = f"C{k}"
