@@ -37,7 +37,7 @@ T_STAR = 263.0         # K
 Q_COLD = 60.0e3        # J/mol, T < T*
 Q_WARM = 115.0e3       # J/mol, T > T*
 
-# Glen's-law calibration of fix icedem/creep (examples/creep/README.md): in the
+# Glen's-law calibration of fix icedem/creep (studies/creep-glen/README.md): in the
 # quasi-static limit A = c_m nu0 (ks/E_c)^m / (2 mu^(2m+1)), measured on
 # jittered triangular lattices (C = 1.2, kb/ks = 0.2) with re-creation
 # C_new = C, RATE = 2.0 / 0.3 nu0, maxbeams 6.  m = 1: interior rate factor of
