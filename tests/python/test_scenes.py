@@ -13,6 +13,7 @@ from icedem_testlib import run_lmp
 
 EX = Path(__file__).resolve().parents[2] / "examples"
 sys.path.insert(0, str(EX / "fragmentation"))
+sys.path.insert(0, str(EX.parent / "studies" / "fragmentation"))    # analyze_fragments
 sys.path.insert(0, str(EX / "slope"))
 import make_plate  # noqa: E402
 import make_block  # noqa: E402

@@ -21,7 +21,7 @@ all by maximum likelihood over s >= s_min, normalised by the sum over the
 integers s >= s_min.  RULE for s_min (the same for both cut-off forms): the
 integer in 1..10 that minimises the KS distance of that form's fit.
 Errors: bootstrap standard deviations (--n-boot resamples of the sizes
->= s_min, s_min held).  Writes <out>_results.txt, <out>_distribution.png
+>= s_min, s_min held).  Writes <out>_results.txt (or --results FILE), <out>_distribution.png
 (log-binned pooled n(s) with the fits) and <out>_snapshot.png (the first
 dump of the first rate, coloured by fragment).
 """
@@ -162,6 +162,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("dumps", nargs="+")
     p.add_argument("--out", default="fragmentation")
+    p.add_argument("--results", default=None,
+                   help="results file (default <out>_results.txt)")
     p.add_argument("--n-boot", type=int, default=200)
     p.add_argument("--no-plot", action="store_true")
     p.add_argument("--plot-rates", default=None,
@@ -173,7 +175,7 @@ def main(argv=None):
         groups.setdefault(run["rate"], []).append(run)
     results = [analyse_rate(g, a.n_boot) for g in groups.values()]
     text = "\n".join(report(r) for r in results)
-    Path(f"{a.out}_results.txt").write_text(text + "\n")
+    Path(a.results or f"{a.out}_results.txt").write_text(text + "\n")
     print(text)
     if not a.no_plot:
         keep = None if a.plot_rates is None else a.plot_rates.split(",")
