@@ -146,8 +146,18 @@ def read_lattice(path: str | os.PathLike, periodic: tuple | None = None) -> Latt
     """Read discs (Atoms # bpm/sphere: id type mol diameter density x y z ...)
     and beams (Bonds: id type i j) of a LAMMPS data file.
 
-    periodic: (px, py) booleans; default: a dimension is periodic when a beam
-    is longer than half the box there (it must go through the boundary).
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The data file.
+    periodic : tuple of bool, optional
+        (px, py); default: a dimension is periodic when a beam is longer than
+        half the box there (it must go through the boundary).
+
+    Returns
+    -------
+    LatticeGeometry
+        Discs, beams and box of the file.
     """
     path = Path(path)
     if not path.is_file():
@@ -238,10 +248,28 @@ def _row_bounds(lat, mass, inertia, kax, kbe):
 
 def critical_timestep(lat: LatticeGeometry, rho: float, ks: float, kb: float,
                       s_mu: float = 0.0, b_mu: float = 0.0) -> float:
-    """Critical step of fix icedem/nve for the beams of the lattice: the
-    bound of compute icedem/dtcrit (beams only, stress-free),
+    """Critical step of fix icedem/nve for the beams of the lattice.
+
+    The bound of compute icedem/dtcrit (beams only, stress-free),
     dt_crit = 4 / (Gamma + sqrt(Gamma^2 + 4 Lambda)) with Lambda, Gamma the
-    block-Gershgorin bounds of the stiffness and damping matrices."""
+    block-Gershgorin bounds of the stiffness and damping matrices.
+
+    Parameters
+    ----------
+    lat : LatticeGeometry
+        Discs and beams (``read_lattice``).
+    rho : float
+        Ice density (kg/m^3); disc mass pi rho r^2, inertia m r^2 / 2.
+    ks, kb : float
+        Beam stiffnesses (bond_coeff ks kb).
+    s_mu, b_mu : float, optional
+        Axial and bending damping (bond_coeff s_mu b_mu).
+
+    Returns
+    -------
+    float
+        The critical time step (s); inf for a lattice without beams.
+    """
     mass = math.pi * rho * lat.radius ** 2
     inertia = 0.5 * mass * lat.radius ** 2
     l0 = lat.lengths()
