@@ -264,8 +264,7 @@ void FixIcedemCreep::init()
 
   // a check decided in setup() takes the energies of the setup's forces
   const bigint step = update->ntimestep;
-  if (step > 0 && step % nevery == 0 && checked_step != step && pending_step < 0)
-    bond->request_energies(step);
+  if (decides_in_setup(step)) bond->request_energies(step);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -285,9 +284,18 @@ void FixIcedemCreep::init_list(int /*id*/, NeighList *ptr)
 void FixIcedemCreep::setup(int /*vflag*/)
 {
   const bigint step = update->ntimestep;
-  if (step > 0 && step % nevery == 0 && checked_step != step && pending_step < 0) decide();
+  if (decides_in_setup(step)) decide();
   // the bond style keeps the beam energies of the steps this fix checks
   bond->request_energies((step / nevery + 1) * nevery);
+}
+
+/* ----------------------------------------------------------------------
+   a run starting at a check step s > 0 whose check this fix has not made
+------------------------------------------------------------------------- */
+
+bool FixIcedemCreep::decides_in_setup(bigint step) const
+{
+  return step > 0 && step % nevery == 0 && checked_step != step && pending_step < 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -320,23 +328,13 @@ void FixIcedemCreep::decide()
   bigint local[2] = {0, 0};
   if (do_break) creep_break();
 
+  // (the ghost cutoff covers the new-beam range: checked in init)
   if (do_create && cut_create > 0.0) {
-    // ghosts must cover the new-beam range, with atoms moved up to skin/2
-    double cutcomm;
-    if (domain->triclinic) cutcomm = MAX(comm->cutghostuser, neighbor->cutneighmax);
-    else cutcomm = MIN(comm->cutghost[0], comm->cutghost[1]);
-    if (cut_create + neighbor->skin > cutcomm)
-      error->all(FLERR,
-                 "fix icedem/creep: new-beam range C_new*2*r_max = {:.6g} plus neighbor skin "
-                 "{:.6g} exceeds the ghost (communication) cutoff {:.6g}; use comm_modify cutoff "
-                 "{:.4f} or larger",
-                 cut_create, neighbor->skin, cutcomm,
-                 std::ceil((cut_create + neighbor->skin) * 1.0e4 + 1.0) * 1.0e-4);
     local[1] = create_beams();
   }
   // each decided edit counted once: a break by the owner of the lower ID
-  for (size_t k = 0; k < pend_break.size(); k += 2) {
-    const int i = atom->map(pend_break[k]);
+  for (const auto &p : pend_break) {
+    const int i = atom->map(p.first);
     if (i >= 0 && i < atom->nlocal) local[0]++;
   }
   MPI_Allreduce(local, npending, 2, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -354,8 +352,8 @@ void FixIcedemCreep::decide()
 void FixIcedemCreep::apply()
 {
   bigint local[2] = {0, 0}, all[2] = {0, 0};
-  for (size_t k = 0; k + 1 < pend_break.size(); k += 2)
-    if (history->break_pair(pend_break[k], pend_break[k + 1])) local[0]++;
+  for (const auto &p : pend_break)
+    if (history->break_pair(p.first, p.second)) local[0]++;
 
   int failed = 0;
   for (const NewBeam &nb : pend_create) {
@@ -426,39 +424,21 @@ void FixIcedemCreep::creep_break()
     const double p = ICEDEM::event_probability(nu * dtn);
     const double u = uniform(seed, tag[a], tag[b], step, STREAM_BREAK);
     if (!(u < p)) continue;
-    pend_break.push_back(tag[a]);
-    pend_break.push_back(tag[b]);
+    pend_break.emplace_back(tag[a], tag[b]);
   }
 
   // the twin entries of a beam through a periodic boundary (both atoms owned
   // here) decide alike: keep each pair once, sorted for pending_break()
-  const size_t np = pend_break.size() / 2;
-  std::vector<std::pair<tagint, tagint>> pairs(np);
-  for (size_t k = 0; k < np; k++) pairs[k] = {pend_break[2 * k], pend_break[2 * k + 1]};
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  pend_break.resize(2 * pairs.size());
-  for (size_t k = 0; k < pairs.size(); k++) {
-    pend_break[2 * k] = pairs[k].first;
-    pend_break[2 * k + 1] = pairs[k].second;
-  }
+  std::sort(pend_break.begin(), pend_break.end());
+  pend_break.erase(std::unique(pend_break.begin(), pend_break.end()), pend_break.end());
 }
 
 /* ---------------------------------------------------------------------- */
 
 bool FixIcedemCreep::pending_break(tagint a, tagint b) const
 {
-  if (pend_break.empty()) return false;
-  const std::pair<tagint, tagint> key = (a < b) ? std::make_pair(a, b) : std::make_pair(b, a);
-  size_t lo = 0, hi = pend_break.size() / 2;
-  while (lo < hi) {
-    const size_t mid = (lo + hi) / 2;
-    const std::pair<tagint, tagint> p(pend_break[2 * mid], pend_break[2 * mid + 1]);
-    if (p < key) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo < pend_break.size() / 2 && pend_break[2 * lo] == key.first &&
-      pend_break[2 * lo + 1] == key.second;
+  return std::binary_search(pend_break.begin(), pend_break.end(),
+                            std::make_pair(std::min(a, b), std::max(a, b)));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -504,10 +484,11 @@ bigint FixIcedemCreep::create_beams()
   // beams of each owned atom that break in this check free their place
   if ((int) npbreak.size() < nlocal) npbreak.resize(atom->nmax);
   for (int i = 0; i < nlocal; i++) npbreak[i] = 0;
-  for (size_t q = 0; q < pend_break.size(); q++) {
-    const int i = atom->map(pend_break[q]);
-    if (i >= 0 && i < nlocal) npbreak[i]++;
-  }
+  for (const auto &p : pend_break)
+    for (const tagint t : {p.first, p.second}) {
+      const int i = atom->map(t);
+      if (i >= 0 && i < nlocal) npbreak[i]++;
+    }
 
   for (int i = 0; i < nlocal; i++) {
     cfirst[i] = (int) cand.size();

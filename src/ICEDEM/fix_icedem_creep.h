@@ -16,6 +16,7 @@ FixStyle(icedem/creep,FixIcedemCreep);
 #include "icedem_kernel.h"
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -93,7 +94,7 @@ class FixIcedemCreep : public Fix {
   // decided edits, applied at the start of the next step: beams to break as
   // (lower ID, higher ID) pairs held by this rank (sorted, unique), and new
   // beams of owned atoms with their stress-free reference of the check step
-  std::vector<tagint> pend_break;
+  std::vector<std::pair<tagint, tagint>> pend_break;
   struct NewBeam {
     tagint self, partner;
     double ref[ICEDEM::REF_SIZE];
@@ -108,6 +109,7 @@ class FixIcedemCreep : public Fix {
   bigint create_beams();
   bool is_bonded(int i, tagint partner) const;
   bool pending_break(tagint a, tagint b) const;
+  bool decides_in_setup(bigint step) const;
 };
 
 }    // namespace LAMMPS_NS
