@@ -239,7 +239,7 @@ void BondIcedemBeam::init_style()
   const int ntypes = atom->nbondtypes;
   std::vector<double> lmax(ntypes + 1, 0.0), all(ntypes + 1, 0.0);
   for (int i = 0; i < atom->nlocal; i++)
-    for (int m = 0; m < atom->num_bond[i]; m++) {
+    for (int m = 0; m < history->stored(i); m++) {
       const int t = atom->bond_type[i][m];
       if (t > 0 && t <= ntypes) lmax[t] = MAX(lmax[t], history->ref(i, m)[ICEDEM::REF_L0]);
     }
@@ -372,10 +372,11 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
   const int nbondlist = neighbor->nbondlist;
   if (nbondlist == 0) return;
   const int *bl = neighbor->bondlist[0];    // rows of (atom1, atom2, type), one block
-  const double *bref = history->entry_refs();
   double *f0 = atom->f[0], *t0 = atom->torque[0];
   const double *x0 = atom->x[0], *v0 = atom->v[0], *w0 = atom->omega[0], *q0 = atom->quat[0];
   const char *bsw = history->entry_swap();
+  const double *const *hrow = history->rows();    // entry n: hrow[i1] + bsl[n] * NREF
+  const int *bsl = history->entry_slots();
   // a creep fix checks at the end of this step: keep the beam energies
   double *ben = nullptr;
   if (energy_step == update->ntimestep) {
@@ -415,6 +416,8 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
         __builtin_prefetch(v0 + 3 * j);
         __builtin_prefetch(w0 + 3 * j + 2);
         __builtin_prefetch(q0 + 4 * j);
+        // the entry's reference, in the row of its owned atom
+        __builtin_prefetch(hrow[bl[3 * (n + PREFETCH)]] + bsl[n + PREFETCH] * FixIcedemBeamHistory::NREF);
       }
 #endif
       // disc a is the one with the lower ID, from the entry's flag set at the
@@ -422,7 +425,7 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
       // ends' IDs from memory, and a branch on their random order mispredicts)
       const int sw = -static_cast<int>(bsw[n]);
       const int a = i1 ^ ((i1 ^ i2) & sw), b = i1 ^ i2 ^ a;
-      const double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
+      const double *ref = hrow[i1] + bsl[n] * FixIcedemBeamHistory::NREF;
       if (ref[ICEDEM::REF_L0] == 0.0 && !set_reference(n, i1, i2)) continue;
       const double *xa = x0 + 3 * a, *xb = x0 + 3 * b;
       const double *va = v0 + 3 * a, *vb = v0 + 3 * b;
@@ -492,7 +495,7 @@ void BondIcedemBeam::slow_beam(int n, int a, int b, const BeamBlockIn &in, int k
   const Vec2 dv(in.dvx[k], in.dvy[k]);
   const Vec2 za(in.zac[k], in.zas[k]), zb(in.zbc[k], in.zbs[k]);
   BeamResult r;
-  ICEDEM::beam_force<DAMP>(coeffs[type], history->entry_refs() + (bigint) n * ICEDEM::REF_SIZE, d, dv,
+  ICEDEM::beam_force<DAMP>(coeffs[type], history->entry_ref(n), d, dv,
                            za, zb, in.wa[k], in.wb[k], r);
   const double measure = ICEDEM::break_measure<CRIT>(r.energy, r.eps, r.tha, r.thb,
                                                      coeffs[type].ks, coeffs[type].kb, in.l0[k]);
@@ -588,7 +591,6 @@ void BondIcedemBeam::repair()
   const int nlocal = atom->nlocal;
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
-  const double *bref = history->entry_refs();
   BeamResult r;
   for (int k = 0; k + 1 < total; k += 2) {
     const tagint ids[2] = {allbreaks[k], allbreaks[k + 1]};
@@ -601,7 +603,7 @@ void BondIcedemBeam::repair()
         const ICEDEM::BeamEnds be = ICEDEM::beam_ends(atom, bondlist[n][0], bondlist[n][1]);
         const int a = be.a, b = be.b;
         const Vec2 &d = be.d;
-        ICEDEM::beam_eval(coeffs[type], bref + (bigint) n * ICEDEM::REF_SIZE, be, damped, r);
+        ICEDEM::beam_eval(coeffs[type], history->entry_ref(n, i), be, damped, r);
         // take back what this copy gave (x - y == x + (-y): the same bits)
         add_forces(f[0], torque[0], a, b, nlocal, -r.fa.x(), -r.fa.y(), -r.ta, -r.tb);
         if (evflag) tally(a, b, nlocal, -r.energy, -r.fa, d);
@@ -618,12 +620,6 @@ void BondIcedemBeam::repair()
 
 bool BondIcedemBeam::set_reference(int n, int i1, int i2)
 {
-  // the twin entry of a beam through a periodic boundary may have set it already
-  const double *stored = history->stored_reference(n);
-  if (stored) {
-    history->set_reference(n, i1, i2, stored);
-    return true;
-  }
   const ICEDEM::BeamEnds be = ICEDEM::beam_ends(atom, i1, i2);
   double ref[ICEDEM::REF_SIZE];
   if (!ICEDEM::beam_reference(be.d, be.za, be.zb, ref)) {

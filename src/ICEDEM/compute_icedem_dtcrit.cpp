@@ -167,15 +167,14 @@ void ComputeIcedemDtcrit::bounds(bool axial, bool bending, double &lam, double &
     const double *bmu = (const double *) bond->extract("b_mu", dim);
     int **bondlist = neighbor->bondlist;
     const int nbondlist = neighbor->nbondlist;
-    const double *bref = history ? history->entry_refs() : nullptr;
     for (int n = 0; n < nbondlist; n++) {
       const int type = bondlist[n][2];
       if (type <= 0) continue;
       int a = bondlist[n][0], b = bondlist[n][1];
+      double l0 = history ? history->entry_ref(n, a)[ICEDEM::REF_L0] : 0.0;
       if (tag[a] > tag[b]) std::swap(a, b);
       const double dx = x[b][0] - x[a][0], dy = x[b][1] - x[a][1];
       const double l = sqrt(dx * dx + dy * dy);
-      double l0 = bref ? bref[(bigint) n * ICEDEM::REF_SIZE + ICEDEM::REF_L0] : 0.0;
       if (!(l0 > 0.0)) l0 = l;    // not evaluated yet: stress-free now
       if (!(l0 > 0.0)) continue;
       const double rx = (l > 0.0) ? dx / l : 1.0, ry = (l > 0.0) ? dy / l : 0.0;

@@ -30,22 +30,22 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 static constexpr double BIG = 1.0e300;
+// first value of the fix's global restart data: the layout of its per-atom rows
+static constexpr double RESTART_FORMAT = -2.0;
 
-static_assert(FixIcedemBeamHistory::NHIST == 1 + ICEDEM::REF_SIZE, "history layout");
+static_assert(FixIcedemBeamHistory::NREF == ICEDEM::REF_SIZE, "history layout");
 
 /* ---------------------------------------------------------------------- */
 
 FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bref(nullptr), bswap(nullptr),
+    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bswap(nullptr),
     want_ev(false), maxbondlist(0),
     firstentry(nullptr), maxfirst(0), nbroken_total(0),
     nbroken_step(0), laststep(-1), nbroken_pending(0)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix ICEDEM_BEAM_HISTORY command (internal fix)");
-  // before read_data (bond_style given first, so that read_data can fill the
-  // IcedemBeams section) the bonds per atom are not known yet: the slots
-  // follow atom->bond_per_atom whenever the per-atom arrays grow
-  nslot = atom->bond_per_atom;
+  // the rows grow with the atoms' bonds (ensure_slots): none yet
+  nslot = 0;
 
   restart_peratom = 1;
   restart_global = 1;
@@ -54,7 +54,7 @@ FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 3;
   global_freq = 1;
   extvector = 0;
-  maxexchange = 1 + nslot * NHIST;
+  maxexchange = 1 + row(atom->bond_per_atom);
   wd_section = 1;
 
   grow_arrays(atom->nmax);
@@ -71,7 +71,6 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(hist);
   memory->destroy(bslot);
-  memory->destroy(bref);
   memory->destroy(bswap);
   memory->destroy(firstentry);
 }
@@ -90,29 +89,104 @@ void FixIcedemBeamHistory::init()
   datarec.clear();    // a later set_arrays() is for a new atom, not one of read_data's
   datarec.shrink_to_fit();
   datarec_used = 0;
-  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
-  if (nslot <= 0) error->all(FLERR, "bond_style icedem/beam needs bonds per atom > 0");
+  if (atom->bond_per_atom <= 0) error->all(FLERR, "bond_style icedem/beam needs bonds per atom > 0");
+  // buffers of atom exchange and restart files: room for a full row
+  maxexchange = 1 + row(atom->bond_per_atom);
 }
 
 /* ----------------------------------------------------------------------
-   n slots per atom (bonds per atom grew, e.g. read_data after the history
-   was created): the per-atom rows are laid out anew, slots kept
+   rows of n slots (an atom has more bonds than the rows hold): the rows are
+   laid out anew, slots kept.  The width only grows; it follows the bonds
+   the atoms have, so a data file's spare bond capacity costs nothing here
+   until beams fill it (fix icedem/creep, icedem/create_beams).
 ------------------------------------------------------------------------- */
 
-void FixIcedemBeamHistory::set_slots(int n)
+void FixIcedemBeamHistory::ensure_slots(int n)
 {
   if (n <= nslot) return;
   const int nmax = atom->nmax;
   double **old = hist;
   hist = nullptr;
-  memory->create(hist, nmax > 0 ? nmax : 1, n * NHIST, "icedem/beam:hist");
+  memory->create(hist, nmax > 0 ? nmax : 1, row(n), "icedem/beam:hist");
   for (int i = 0; i < nmax; i++) {
-    memset(hist[i], 0, n * NHIST * sizeof(double));
-    if (old && nslot > 0) memcpy(hist[i], old[i], nslot * NHIST * sizeof(double));
+    memset(hist[i], 0, row(n) * sizeof(double));
+    if (!old) continue;
+    memcpy(hist[i], old[i], (size_t) nslot * NREF * sizeof(double));
+    memcpy(hist[i] + n * NREF, old[i] + nslot * NREF, nslot * sizeof(tagint));
   }
   memory->destroy(old);
   nslot = n;
-  maxexchange = 1 + nslot * NHIST;
+  maxexchange = 1 + row(MAX(nslot, atom->bond_per_atom));
+}
+
+void FixIcedemBeamHistory::ensure_slots_for_bonds()
+{
+  const int *num_bond = atom->num_bond;
+  int most = 0;
+  for (int i = 0; i < atom->nlocal; i++) most = MAX(most, num_bond[i]);
+  ensure_slots(most);
+}
+
+int FixIcedemBeamHistory::stored(int i) const
+{
+  return MIN(atom->num_bond[i], nslot);
+}
+
+tagint FixIcedemBeamHistory::slot_tag(int i, int m) const
+{
+  tagint t;
+  memcpy(&t, reinterpret_cast<const char *>(hist[i] + nslot * NREF) + m * sizeof(tagint),
+         sizeof(tagint));
+  return t;
+}
+
+void FixIcedemBeamHistory::set_slot_tag(int i, int m, tagint t)
+{
+  memcpy(reinterpret_cast<char *>(hist[i] + nslot * NREF) + m * sizeof(tagint), &t,
+         sizeof(tagint));
+}
+
+void FixIcedemBeamHistory::clear_slot(int i, int m)
+{
+  memset(slot_ref(i, m), 0, NREF * sizeof(double));
+  set_slot_tag(i, m, 0);
+}
+
+void FixIcedemBeamHistory::move_slot(int i, int from, int to)
+{
+  memcpy(slot_ref(i, to), slot_ref(i, from), NREF * sizeof(double));
+  set_slot_tag(i, to, slot_tag(i, from));
+}
+
+void FixIcedemBeamHistory::swap_slots(int i, int m, int k)
+{
+  double *a = slot_ref(i, m), *b = slot_ref(i, k);
+  for (int q = 0; q < NREF; q++) std::swap(a[q], b[q]);
+  const tagint t = slot_tag(i, m);
+  set_slot_tag(i, m, slot_tag(i, k));
+  set_slot_tag(i, k, t);
+}
+
+// the stored slots of atom i as one message: count k, k references, k IDs
+int FixIcedemBeamHistory::pack_row(int i, double *buf) const
+{
+  const int k = stored(i);
+  buf[0] = k;
+  if (k == 0) return 1;
+  memcpy(&buf[1], hist[i], (size_t) k * NREF * sizeof(double));
+  memcpy(&buf[1 + k * NREF], hist[i] + nslot * NREF, k * sizeof(tagint));
+  return 1 + row(k);
+}
+
+int FixIcedemBeamHistory::unpack_row(int i, const double *buf)
+{
+  const int k = static_cast<int>(buf[0]);
+  ensure_slots(k);
+  set_arrays(i);
+  if (k == 0) return 1;
+  memcpy(hist[i], &buf[1], (size_t) k * NREF * sizeof(double));
+  memcpy(hist[i] + nslot * NREF, &buf[1 + k * NREF], k * sizeof(tagint));
+  return 1 + row(k);
 }
 
 /* ----------------------------------------------------------------------
@@ -200,28 +274,25 @@ void FixIcedemBeamHistory::setup_pre_neighbor()
 
 int FixIcedemBeamHistory::find_slot(int i, tagint partner) const
 {
-  const double *h = hist[i];
-  for (int m = 0; m < atom->num_bond[i]; m++)
-    if (atom->bond_atom[i][m] == partner && h[m * NHIST + HTAG] == (double) partner) return m;
+  const int k = stored(i);
+  for (int m = 0; m < k; m++)
+    if (atom->bond_atom[i][m] == partner && slot_tag(i, m) == partner) return m;
   return -1;
 }
 
 /* ---------------------------------------------------------------------- */
 
-const double *FixIcedemBeamHistory::stored_reference(int n) const
+const double *FixIcedemBeamHistory::entry_ref(int n) const
 {
-  // the twin entry of a beam through a periodic boundary may have set it already
-  const double *stored = ref(neighbor->bondlist[n][0], bslot[n]);
-  return (stored[ICEDEM::REF_L0] != 0.0) ? stored : nullptr;
+  return entry_ref(n, neighbor->bondlist[n][0]);
 }
 
 void FixIcedemBeamHistory::set_reference(int n, int i1, int i2, const double *r)
 {
   const size_t bytes = ICEDEM::REF_SIZE * sizeof(double);
-  memcpy(&bref[(bigint) n * ICEDEM::REF_SIZE], r, bytes);
-  const int m = bslot[n];
-  if (r == slot_ref(i1, m)) return;    // set by the twin entry: slots done
-  memcpy(slot_ref(i1, m), r, bytes);
+  memcpy(slot_ref(i1, bslot[n]), r, bytes);
+  // with both ends owned (a beam through a periodic boundary: two entries)
+  // the partner's slot is set too, so its entry finds the reference set
   if (i2 >= atom->nlocal) return;
   const int k = find_slot(i2, atom->tag[i1]);
   if (k >= 0) memcpy(slot_ref(i2, k), r, bytes);
@@ -235,19 +306,19 @@ void FixIcedemBeamHistory::set_reference(int n, int i1, int i2, const double *r)
 
 void FixIcedemBeamHistory::align_slots(int i)
 {
-  double *h = hist[i];
+  // (the rows hold every bond of the owned atoms: ensure_slots_for_bonds)
   const tagint *partner = atom->bond_atom[i];
   const int nb = atom->num_bond[i];
   for (int m = 0; m < nb; m++) {
-    if (h[m * NHIST + HTAG] == (double) partner[m]) continue;
+    if (slot_tag(i, m) == partner[m]) continue;
     int k;
     for (k = m + 1; k < nslot; k++)
-      if (h[k * NHIST + HTAG] == (double) partner[m]) break;
+      if (slot_tag(i, k) == partner[m]) break;
     if (k < nslot) {
-      for (int q = 0; q < NHIST; q++) std::swap(h[m * NHIST + q], h[k * NHIST + q]);
+      swap_slots(i, m, k);
     } else {
-      for (int q = 0; q < NHIST; q++) h[m * NHIST + q] = 0.0;
-      h[m * NHIST + HTAG] = (double) partner[m];
+      clear_slot(i, m);
+      set_slot_tag(i, m, partner[m]);
     }
   }
 }
@@ -268,10 +339,8 @@ void FixIcedemBeamHistory::post_neighbor()
   if (nbondlist > maxbondlist) {
     maxbondlist = nbondlist + nbondlist / 64 + 64;    // beams mostly break: little margin
     memory->destroy(bslot);
-    memory->destroy(bref);
     memory->destroy(bswap);
-      memory->create(bslot, maxbondlist, "icedem/beam:bslot");
-    memory->create(bref, (bigint) maxbondlist * ICEDEM::REF_SIZE, "icedem/beam:bref");
+    memory->create(bslot, maxbondlist, "icedem/beam:bslot");
     memory->create(bswap, maxbondlist, "icedem/beam:bswap");
   }
   if (atom->nlocal > maxfirst) {
@@ -293,6 +362,7 @@ void FixIcedemBeamHistory::post_neighbor()
   // This needs neither atom->map nor domain->closest_image (which were 5 % of
   // the run time); the partner tag and the total count are still checked.
   const tagint *tag = atom->tag;
+  ensure_slots_for_bonds();
   int n = 0, bad = 0;
   for (int i = 0; i < nlocal; i++) {
     align_slots(i);
@@ -307,7 +377,6 @@ void FixIcedemBeamHistory::post_neighbor()
       }
       bslot[n] = m;
       bswap[n] = (tag[i] > bond_atom[i][m]) ? 1 : 0;
-      memcpy(&bref[(bigint) n * ICEDEM::REF_SIZE], ref(i, m), ICEDEM::REF_SIZE * sizeof(double));
       n++;
     }
     if (bad) break;
@@ -323,18 +392,17 @@ void FixIcedemBeamHistory::post_neighbor()
 
 void FixIcedemBeamHistory::grow_arrays(int nmax)
 {
-  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
-  if (nslot > 0) memory->grow(hist, nmax, nslot * NHIST, "icedem/beam:hist");
+  if (nslot > 0) memory->grow(hist, nmax, row(nslot), "icedem/beam:hist");
 }
 
 void FixIcedemBeamHistory::copy_arrays(int i, int j, int /*delflag*/)
 {
-  if (nslot > 0) memcpy(hist[j], hist[i], nslot * NHIST * sizeof(double));
+  if (nslot > 0) memcpy(hist[j], hist[i], row(nslot) * sizeof(double));
 }
 
 void FixIcedemBeamHistory::set_arrays(int i)
 {
-  if (nslot > 0) memset(hist[i], 0, nslot * NHIST * sizeof(double));
+  if (nslot > 0) memset(hist[i], 0, row(nslot) * sizeof(double));
   if (datarec.empty() || i >= atom->nlocal) return;
   // after read_data (both passes): atom i's bonds are known, so its lines of
   // section IcedemBeams go into the matching slots, and every bond must have
@@ -359,7 +427,8 @@ void FixIcedemBeamHistory::set_arrays(int i)
                  "Bonds section does not have", ICEDEM::BEAM_DATA_SECTION, MIN(self, it->partner),
                  MAX(self, it->partner));
   }
-  for (int m = 0; m < atom->num_bond[i] && m < nslot; m++) {
+  ensure_slots(atom->num_bond[i]);
+  for (int m = 0; m < atom->num_bond[i]; m++) {
     if (atom->bond_type[i][m] == 0) continue;
     const tagint partner = atom->bond_atom[i][m];
     auto it = first;
@@ -367,7 +436,7 @@ void FixIcedemBeamHistory::set_arrays(int i)
     if (it == last)
       error->one(FLERR, "read_data: the beam between atoms {} and {} has no line in section {}",
                  MIN(self, partner), MAX(self, partner), ICEDEM::BEAM_DATA_SECTION);
-    hist[i][m * NHIST + HTAG] = (double) partner;
+    set_slot_tag(i, m, partner);
     memcpy(slot_ref(i, m), it->ref, sizeof(it->ref));
   }
   // all lines placed: later new atoms (another read_data, create_atoms) start empty
@@ -380,25 +449,19 @@ void FixIcedemBeamHistory::set_arrays(int i)
 
 int FixIcedemBeamHistory::pack_exchange(int i, double *buf)
 {
-  const int n = atom->num_bond[i] * NHIST;
-  buf[0] = n;
-  memcpy(&buf[1], hist[i], n * sizeof(double));
-  return n + 1;
+  return pack_row(i, buf);
 }
 
 int FixIcedemBeamHistory::unpack_exchange(int nlocal, double *buf)
 {
-  const int n = static_cast<int>(buf[0]);
-  set_arrays(nlocal);
-  memcpy(hist[nlocal], &buf[1], n * sizeof(double));
-  return n + 1;
+  return unpack_row(nlocal, buf);
 }
 
 int FixIcedemBeamHistory::pack_restart(int i, double *buf)
 {
-  const int n = atom->num_bond[i] * NHIST;
-  buf[0] = n + 1;    // LAMMPS convention: first value = size including itself
-  memcpy(&buf[1], hist[i], n * sizeof(double));
+  // LAMMPS convention: first value = size including itself, then the row
+  const int n = pack_row(i, &buf[1]);
+  buf[0] = n + 1;
   return n + 1;
 }
 
@@ -407,25 +470,23 @@ void FixIcedemBeamHistory::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  const int n = static_cast<int>(extra[nlocal][m]) - 1;
-  set_arrays(nlocal);
-  memcpy(hist[nlocal], &extra[nlocal][m + 1], n * sizeof(double));
+  unpack_row(nlocal, &extra[nlocal][m + 1]);
 }
 
 int FixIcedemBeamHistory::size_restart(int i)
 {
-  return 1 + atom->num_bond[i] * NHIST;
+  return 2 + row(stored(i));
 }
 
 int FixIcedemBeamHistory::maxsize_restart()
 {
-  return 1 + nslot * NHIST;
+  return 2 + row(atom->bond_per_atom);
 }
 
 double FixIcedemBeamHistory::memory_usage()
 {
-  return (double) atom->nmax * nslot * NHIST * sizeof(double) +
-      (double) maxbondlist * (sizeof(int) + (ICEDEM::REF_SIZE + 1) * sizeof(double) + sizeof(char));
+  return (double) atom->nmax * row(nslot) * sizeof(double) +
+      (double) maxbondlist * (sizeof(int) + sizeof(char));
 }
 
 /* ----------------------------------------------------------------------
@@ -634,6 +695,7 @@ void FixIcedemBeamHistory::pre_exchange()
 {
   int removed = 0;
   if (nbroken_pending) {
+    ensure_slots_for_bonds();    // bonds added since (create_bonds) have rows
     int *num_bond = atom->num_bond;
     int **bond_type = atom->bond_type;
     tagint **bond_atom = atom->bond_atom;
@@ -648,11 +710,11 @@ void FixIcedemBeamHistory::pre_exchange()
         if (w != m) {
           bond_type[i][w] = bond_type[i][m];
           bond_atom[i][w] = bond_atom[i][m];
-          memcpy(&hist[i][w * NHIST], &hist[i][m * NHIST], NHIST * sizeof(double));
+          move_slot(i, m, w);
         }
         w++;
       }
-      for (int m = w; m < nb; m++) memset(&hist[i][m * NHIST], 0, NHIST * sizeof(double));
+      for (int m = w; m < nb; m++) clear_slot(i, m);
       removed += nb - w;
       num_bond[i] = w;
     }
@@ -710,7 +772,7 @@ void FixIcedemBeamHistory::write_restart(FILE *fp)
     for (int k = 0; k + 1 < total; k += 2) uniq.emplace_back(pairs[k], pairs[k + 1]);
     std::sort(uniq.begin(), uniq.end());
     uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
-    std::vector<double> list = {(double) all, (double) uniq.size()};
+    std::vector<double> list = {RESTART_FORMAT, (double) all, (double) uniq.size()};
     for (const auto &p : uniq) {
       list.push_back(p.first);
       list.push_back(p.second);
@@ -725,10 +787,16 @@ void FixIcedemBeamHistory::restart(char *buf)
 {
   // the total is kept on rank 0 only, so the global sum stays right
   const double *list = (const double *) buf;
-  nbroken_total = (comm->me == 0) ? (bigint) list[0] : 0;
-  const bigint npairs = (bigint) list[1];
+  // (ICEDEM 0.3 wrote no format mark, its total first, and other per-atom rows)
+  if (list[0] != RESTART_FORMAT)
+    error->all(FLERR, "read_restart: this restart file was written by ICEDEM 0.3 or older, whose "
+               "beam history has another layout; continue from a data file instead (write_data "
+               "with that version, then read_data ... fix {} NULL {})", id,
+               ICEDEM::BEAM_DATA_SECTION);
+  nbroken_total = (comm->me == 0) ? (bigint) list[1] : 0;
+  const bigint npairs = (bigint) list[2];
   fresh.clear();
-  for (bigint k = 0; k < 2 * npairs; k++) fresh.push_back((tagint) list[2 + k]);
+  for (bigint k = 0; k < 2 * npairs; k++) fresh.push_back((tagint) list[3 + k]);
   fresh_step = npairs ? update->ntimestep : -1;
 }
 
@@ -767,9 +835,9 @@ void FixIcedemBeamHistory::write_data_section_pack(int /*mth*/, double **buf)
       buf[n][0] = ubuf(tag[i]).d;
       buf[n][1] = ubuf(partner).d;
       for (int q = 0; q < ICEDEM::REF_SIZE; q++) buf[n][2 + q] = 0.0;
-      const double *r = ref(i, m);
       const int j = atom->map(partner);    // any image: only its orientation is used
-      if (r[ICEDEM::REF_L0] > 0.0 && hist[i][m * NHIST + HTAG] == (double) partner && j >= 0) {
+      const double *r = (m < nslot && slot_tag(i, m) == partner) ? ref(i, m) : nullptr;
+      if (r && r[ICEDEM::REF_L0] > 0.0 && j >= 0) {
         // atom i has the lower ID (disc a)
         const ICEDEM::Vec2 za = ICEDEM::rot_from_quat(quat[i][0], quat[i][3]);
         const ICEDEM::Vec2 zb = ICEDEM::rot_from_quat(quat[j][0], quat[j][3]);
@@ -810,10 +878,7 @@ bigint FixIcedemBeamHistory::read_data_skip_lines(char * /*keyword*/)
 
 void FixIcedemBeamHistory::read_data_section(char *keyword, int n, char *buf, tagint id_offset)
 {
-  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
   const int nlocal = atom->nlocal;
-  int missing = 0;
-  tagint miss[2] = {0, 0};
   for (int k = 0; k < n; k++) {
     char *next = strchr(buf, '\n');
     if (next) *next = '\0';
@@ -835,22 +900,8 @@ void FixIcedemBeamHistory::read_data_section(char *keyword, int n, char *buf, ta
       if (i < 0 || i >= nlocal) continue;
       const tagint partner = ids[1 - e];
       // read_data reads fix sections in its first pass, before it stores the
-      // bonds: take the next free slot; the first neighbour build aligns the
-      // slots with the atom's bonds by partner ID (align_slots)
-      double *h = hist[i];
-      int m = -1;
-      for (int q = 0; q < nslot && m < 0; q++)
-        if (h[q * NHIST + HTAG] == 0.0 || h[q * NHIST + HTAG] == (double) partner) m = q;
-      if (m < 0) {
-        if (!missing) {
-          miss[0] = ids[0];
-          miss[1] = ids[1];
-        }
-        missing++;
-        continue;
-      }
-      h[m * NHIST + HTAG] = (double) partner;
-      memcpy(slot_ref(i, m), v, sizeof(v));
+      // bonds, and resets the new atoms' per-atom data after its sections:
+      // keep the line, set_arrays() puts it into the atom's slot
       DataRecord rec;
       rec.self = ids[e];
       rec.partner = partner;
@@ -860,10 +911,6 @@ void FixIcedemBeamHistory::read_data_section(char *keyword, int n, char *buf, ta
     }
     buf = next + 1;
   }
-  if (missing)
-    error->one(FLERR, "read_data: section {} has more beams for atom {} or {} than it has bond "
-               "slots ({} such lines); is the section from another data file?", keyword, miss[0],
-               miss[1], missing);
 }
 
 /* ----------------------------------------------------------------------
@@ -899,9 +946,8 @@ FixIcedemBeamHistory::AddResult FixIcedemBeamHistory::add_beam(int i, tagint par
                                                                const double *r)
 {
   if (has_beam(i, partner)) return ADD_EXISTS;
-  if (atom->bond_per_atom > nslot) set_slots(atom->bond_per_atom);
   const int m = atom->num_bond[i];
-  if (m >= atom->bond_per_atom || m >= nslot) return ADD_NO_BOND_SLOT;
+  if (m >= atom->bond_per_atom) return ADD_NO_BOND_SLOT;
 
   // 1-2 special list: insert after the existing 1-2 entries, shift 1-3/1-4
   int *ns = atom->nspecial[i];
@@ -918,6 +964,7 @@ FixIcedemBeamHistory::AddResult FixIcedemBeamHistory::add_beam(int i, tagint par
     ns[2]++;
   }
 
+  ensure_slots(m + 1);
   atom->bond_type[i][m] = btype;
   atom->bond_atom[i][m] = partner;
   atom->num_bond[i] = m + 1;
@@ -925,11 +972,10 @@ FixIcedemBeamHistory::AddResult FixIcedemBeamHistory::add_beam(int i, tagint par
   // the slot: partner tag and reference (or "not yet seen", l0 = 0); also
   // forget any stale copy of an earlier beam to the same partner further
   // down the slots, so align_slots() cannot pick it up
-  double *h = hist[i];
   for (int k = m + 1; k < nslot; k++)
-    if (h[k * NHIST + HTAG] == (double) partner) h[k * NHIST + HTAG] = 0.0;
-  for (int q = 0; q < NHIST; q++) h[m * NHIST + q] = 0.0;
-  h[m * NHIST + HTAG] = (double) partner;
+    if (slot_tag(i, k) == partner) set_slot_tag(i, k, 0);
+  clear_slot(i, m);
+  set_slot_tag(i, m, partner);
   if (r) memcpy(slot_ref(i, m), r, ICEDEM::REF_SIZE * sizeof(double));
   return ADD_OK;
 }

@@ -35,16 +35,19 @@ struct IcedemBreakEvent {
 // write_restart/read_restart, and maps each entry of neighbor->bondlist to
 // its slot after every neighbour build.
 //
-// Per slot it stores NHIST values: the partner's atom ID (to detect slots
-// that other commands such as delete_bonds or create_bonds have reshuffled),
-// then the kernel's reference state (icedem_kernel.h, REF_SIZE values).
-// A slot with l0 = 0 is "not yet seen": the bond style sets it stress-free.
+// Storage: per atom one row of nslot slots, nslot the largest number of
+// bonds any owned atom of this rank has had (not atom->bond_per_atom: the
+// spare capacity a data file declares costs nothing until a beam uses it).
+// A row holds the slots' reference states (REF_SIZE doubles each,
+// icedem_kernel.h) and after them the slots' partner atom IDs (tagint,
+// packed), which detect slots that other commands such as delete_bonds or
+// create_bonds have reshuffled.  A slot with l0 = 0 is "not yet seen": the
+// bond style sets it stress-free.  The force loop reads the reference of a
+// bond-list entry in place (entry_ref), through the entry's slot index.
 
 class FixIcedemBeamHistory : public Fix {
  public:
-  static constexpr int NHIST = 6;    // partner tag + ICEDEM::REF_SIZE
-  static constexpr int HTAG = 0;     // offset of the partner tag in a slot
-  static constexpr int HREF = 1;     // offset of the reference state
+  static constexpr int NREF = 5;    // ICEDEM::REF_SIZE (checked in the .cpp)
 
   FixIcedemBeamHistory(class LAMMPS *, int, char **);
   ~FixIcedemBeamHistory() override;
@@ -88,23 +91,27 @@ class FixIcedemBeamHistory : public Fix {
   static FixIcedemBeamHistory *get(class LAMMPS *, bool create);
 
   // ---- reference state ----------------------------------------------------
-  // per bond-list entry, REF_SIZE values each, contiguous in bond-list order
-  // (the force loop's gather), and per entry 1 if atom2 has the lower ID
-  const double *entry_refs() const { return bref; }
+  // reference (REF_SIZE values) of bond-list entry n, whose owned atom is
+  // i1 = bondlist[n][0]: in place, in i1's slot
+  const double *entry_ref(int n, int i1) const { return hist[i1] + bslot[n] * NREF; }
+  const double *entry_ref(int n) const;
+  // the same for a loop over the entries (valid until beams are added):
+  // entry n's reference is rows()[i1] + entry_slots()[n] * NREF
+  const double *const *rows() const { return hist; }
+  const int *entry_slots() const { return bslot; }
+  // per entry 1 if atom2 has the lower ID (is disc a)
   const char *entry_swap() const { return bswap; }
-  // the slot's reference of entry n if a twin entry has already set it, else nullptr
-  const double *stored_reference(int n) const;
   // first sight of the beam of entry n (owned atom i1, partner i2): store its
-  // reference in the entry, the owned atom's slot and the partner's (if owned)
+  // reference in the owned atom's slot and the partner's (if owned)
   void set_reference(int n, int i1, int i2, const double *ref);
-  // reference of the bond in slot m of owned atom i (read-only)
-  const double *ref(int i, int m) const { return &hist[i][m * NHIST + HREF]; }
+  // reference of the bond in slot m of owned atom i (read-only; m < stored(i))
+  const double *ref(int i, int m) const { return hist[i] + m * NREF; }
+  // slots of atom i that hold history (its bonds beyond them are new)
+  int stored(int i) const;
   // slot of atom i that holds the bond to partner tag, or -1
   int find_slot(int i, tagint partner) const;
   // first bond-list entry of owned atom i (entries with bondlist[k][0] == i follow)
   int first_entry(int i) const { return firstentry[i]; }
-  // room for new beams per atom
-  int slots() const { return nslot; }
 
   // ---- topology edits: the one place that breaks and adds beams -----------
   // break the beam of bondlist entry n between local/ghost atoms a and b
@@ -150,11 +157,10 @@ class FixIcedemBeamHistory : public Fix {
   void clear_events() { events.clear(); }    // keeps the capacity
 
  private:
-  double **hist;    // per atom: nslot * NHIST values
+  double **hist;    // per atom: row(nslot) values (refs, then packed partner IDs)
   int *bslot;       // per bondlist entry: slot index in the owning atom
-  double *bref;     // per bondlist entry: copy of the reference state
   char *bswap;      // per bondlist entry: 1 if atom2 has the lower ID (is disc a)
-  int nslot;        // slots per atom (follows atom->bond_per_atom)
+  int nslot;        // slots per atom row (grows with the atoms' bonds, never shrinks)
   std::vector<IcedemBreakEvent> events;
   bool want_ev;
   std::unordered_map<int, std::vector<tagint>> relay;    // send_to_owners: per local atom
@@ -170,7 +176,7 @@ class FixIcedemBeamHistory : public Fix {
   // puts them back (once each)
   struct DataRecord {
     tagint self, partner;
-    double ref[NHIST - 1];
+    double ref[NREF];
   };
   std::vector<DataRecord> datarec;
   bool datarec_sorted = false;
@@ -182,10 +188,21 @@ class FixIcedemBeamHistory : public Fix {
   std::vector<tagint> fresh;
   bigint fresh_step = -1;
   bool fresh_marked = false;
-  double *slot_ref(int i, int m) { return &hist[i][m * NHIST + HREF]; }
+  // row layout
+  static int tag_words(int n) { return (n * (int) sizeof(tagint) + 7) / 8; }
+  static int row(int n) { return n * NREF + tag_words(n); }
+  double *slot_ref(int i, int m) { return hist[i] + m * NREF; }
+  tagint slot_tag(int i, int m) const;
+  void set_slot_tag(int i, int m, tagint t);
+  void clear_slot(int i, int m);
+  void move_slot(int i, int from, int to);
+  void swap_slots(int i, int m, int k);
+  int pack_row(int i, double *buf) const;
+  int unpack_row(int i, const double *buf);
+  void ensure_slots(int n);
+  void ensure_slots_for_bonds();
   void set_special_bits(int i, tagint partner, bool on);
   void align_slots(int i);
-  void set_slots(int n);
   void remove_special(int i, tagint partner);
 };
 

@@ -230,12 +230,11 @@ void FixIcedemCreep::init()
                  "fix icedem/creep: maxbeams {} is below the current coordination (a disc of "
                  "the group has {} beams)",
                  maxbeams, all);
-    if (maxbeams > atom->bond_per_atom || maxbeams > history->slots())
+    if (maxbeams > atom->bond_per_atom)
       error->all(FLERR,
                  "fix icedem/creep: maxbeams {} exceeds the bond capacity per atom ({}); raise "
                  "extra/bond/per/atom (read_data or create_box) to at least {} more",
-                 maxbeams, MIN(atom->bond_per_atom, history->slots()),
-                 maxbeams - MIN(atom->bond_per_atom, history->slots()));
+                 maxbeams, atom->bond_per_atom, maxbeams - atom->bond_per_atom);
     if (maxbeams > atom->maxspecial)
       error->all(FLERR,
                  "fix icedem/creep: maxbeams {} exceeds the special-list capacity per atom ({}); "
@@ -393,7 +392,6 @@ void FixIcedemCreep::creep_break()
   const int *mask = atom->mask;
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
-  const double *bref = history->entry_refs();
   const double dtn = update->dt * nevery;
   const bigint step = update->ntimestep;
   const bool linear = (mexp == 1.0);
@@ -408,8 +406,8 @@ void FixIcedemCreep::creep_break()
     if (type <= 0) continue;
     int a = bondlist[n][0], b = bondlist[n][1];
     if (!(mask[a] & groupbit) || !(mask[b] & groupbit)) continue;
+    const double *ref = history->entry_ref(n, a);
     if (tag[a] > tag[b]) std::swap(a, b);
-    const double *ref = bref + (bigint) n * ICEDEM::REF_SIZE;
     if (ref[ICEDEM::REF_L0] == 0.0) continue;    // not evaluated yet
 
     double energy;
@@ -499,7 +497,6 @@ bigint FixIcedemCreep::create_beams()
       if (atom->bond_type[i][m] > 0) active++;
     int k = maxbeams - (active - npbreak[i]);
     k = MIN(k, atom->bond_per_atom - atom->num_bond[i]);
-    k = MIN(k, history->slots() - atom->num_bond[i]);
     k = MIN(k, atom->maxspecial - (atom->nspecial[i][2] - npbreak[i]));
     if (k <= 0) continue;
 
