@@ -1,17 +1,20 @@
 #!/usr/bin/env python
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Fragments of a sliding, disintegrating block of examples/slope.
 
     python slope_fragments.py [--run] [--lf 20] [--ecfac 0.1] [--tag weak] [--boot 200]
 
 --run: runs `lmp -in in.slope -var Lf LF -var ecfac E -var fragdt 0.05 -var tag TAG`
-(1 rank, about 15 s) first; otherwise frag.TAG.dump must exist.  For every
+(the example's deck, 1 rank, about 15 s) in studies/slope/output first (see
+slope_scan.prepare); otherwise output/frag.TAG.dump must exist.  For every
 dumped frame (every 0.05 s of the hold at the slope angle) the fragment sizes
 (discs per fragment, from c_frag; beam-less discs are singletons) are
 counted; for the first frames with more than 100, 400 and 800 fragments the
 log-binned distribution, the maximum-likelihood power law (s_min by KS,
 bootstrap error) and the power law with exponential cut-off (s_min = 1) are
-written to <tag>_fragments.txt and drawn in <tag>_fragments.png with the
-number of fragments and the largest one over time.
+written to output/<tag>_fragments.txt and drawn in output/<tag>_fragments.png
+(--figure) with the number of fragments and the largest one over time.
+slope_scan.py runs this for the study's results.txt and weak_fragments.png.
 """
 
 import argparse
@@ -21,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
+OUTPUT = HERE / "output"
 
 from icedem.fragments import (fit_power_law, fit_power_law_cutoff,  # noqa: E402
                               log_binned_distribution, sizes_from_labels)
@@ -67,17 +70,23 @@ def main(argv=None):
     ap.add_argument("--ecfac", type=float, default=0.1)
     ap.add_argument("--tag", default="weak")
     ap.add_argument("--boot", type=int, default=200)
+    ap.add_argument("--workdir", default=str(OUTPUT))
+    ap.add_argument("--figure", default=None, help="default: WORKDIR/TAG_fragments.png")
     a = ap.parse_args(argv)
+    wd = Path(a.workdir)
+    lines = []
     if a.run:
-        from slope_scan import run_one
+        sys.path.insert(0, str(HERE))
+        from slope_scan import prepare, run_one
+        prepare(wd)
         r = run_one(a.lf, ["-var", "ecfac", f"{a.ecfac:g}", "-var", "fragdt", "0.05",
-                           "-var", "tag", a.tag], log=f"log.{a.tag}")
-        print(f"RESULT Lf {r['Lf']:g} ecfac {r['ecfac']:g}: vcm {r['vcm']:.4f} m/s, "
-              f"broken {int(r['broken'])} of {int(r['nbeams'])}")
-    dump = HERE / f"frag.{a.tag}.dump"
+                           "-var", "tag", a.tag], wd, log=f"log.{a.tag}")
+        lines.append(f"RESULT Lf {r['Lf']:g} ecfac {r['ecfac']:g}: vcm {r['vcm']:.4f} m/s, "
+                     f"broken {int(r['broken'])} of {int(r['nbeams'])}")
+    dump = wd / f"frag.{a.tag}.dump"
     series, fits = analyse(dump, a.boot)
     n = series[0][2] if series[0][1] == 1 else sum(series[0][4])
-    lines = [f"# {dump.name}: {n} discs; step n_fragments largest singletons"]
+    lines.append(f"# {dump.name}: {n} discs; step n_fragments largest singletons")
     lines += [f"{st} {nf} {big} {sg}" for st, nf, big, sg, _ in series]
     for step, nf, big, single, s, pl, cf in fits:
         lines.append(f"# step {step}: {nf} fragments, largest {big}, {single} singletons, "
@@ -92,7 +101,7 @@ def main(argv=None):
         else:
             lines.append(f"#   cut-off: tau = {cf.tau:.3f} +- {cf.tau_err:.3f}, s_c = {cf.s_c:.3g} "
                          f"(x/÷ {cf.s_c_factor:.2f}), KS {cf.ks:.3f}")
-    out = HERE / f"{a.tag}_fragments.txt"
+    out = wd / f"{a.tag}_fragments.txt"
     out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
@@ -115,7 +124,9 @@ def main(argv=None):
     ax2.legend(fontsize=8)
     fig.suptitle(f"examples/slope, Lf = {a.lf:g} m, ecfac = {a.ecfac:g}: sliding block")
     fig.tight_layout()
-    fig.savefig(HERE / f"{a.tag}_fragments.png", dpi=120)
+    fig.savefig(a.figure or wd / f"{a.tag}_fragments.png", dpi=120)
+    plt.close(fig)
+    return lines
 
 
 if __name__ == "__main__":
