@@ -8,6 +8,7 @@ getrusage(RUSAGE_CHILDREN), times the fraction of its wall time spent in the
 LAMMPS run loops ("Loop time of" lines).  disc-steps/s = discs x steps / loop
 CPU seconds."""
 
+import re
 import resource
 import time
 from pathlib import Path
@@ -92,9 +93,10 @@ set group all density/disc {rho!r}
 """
 
 
-def lattice_dtcrit(lat, ks, kb, rho, workdir, smu=0.0, bmu=0.0):
-    """compute icedem/dtcrit of the periodic lattice (beams only, no contacts)."""
-    E.write_lattice_data(Path(workdir) / "data.lattice", lat, rho)
+def lattice_dtcrit(lat, ks, kb, rho, workdir, smu=0.0, bmu=0.0, allow_isolated=False):
+    """compute icedem/dtcrit of the periodic lattice (beams only, no contacts);
+    allow_isolated: accept discs without a beam (icedem.scene.write_data)."""
+    E.write_lattice_data(Path(workdir) / "data.lattice", lat, rho, allow_isolated=allow_isolated)
     deck = LATTICE_HEADER.format(cut=1.6 * lat.longest_beam(), rho=float(rho)) + f"""
 bond_style icedem/beam break no
 bond_coeff 1 {ks!r} {kb!r} {smu!r} {bmu!r} 1.0

@@ -2,8 +2,8 @@
 """Lattice rule C (beams between Delaunay neighbours with d <= C (r1 + r2))
 against the moduli error Y_measured / Y_Eq8 - 1 and the cost per disc-step.
 
-Moduli: the numbers of doc/moduli.md (examples/moduli/results.json, written by
-examples/moduli/measure.py: 2000 discs, random_disc_packing(2000, seed=3,
+Moduli: the numbers of doc/moduli.md (studies/moduli/results.json, "moduli",
+written by studies/moduli/measure.py: 2000 discs, random_disc_packing(2000, seed=3,
 steps=1000)).  Cost: the SAME packing joined with C = 1.1, 1.2, 1.4, 1.6
 (icedem.elastic.make_periodic_lattice(0, C, packing=...)), a production-like
 dynamic run: bond_style icedem/beam (ks = 1, kb = 0.1, axial and bending
@@ -63,7 +63,8 @@ def timed(deck, workdir):
 
 
 def main():
-    mod = json.loads((HERE.parent / "examples" / "moduli" / "results.json").read_text())
+    study = HERE.parent / "studies" / "moduli" / "results.json"
+    mod = json.loads(study.read_text())["moduli"]
     packing = random_disc_packing(2000, seed=3, steps=1000)
     print("| C | z | Y/Y_Eq8 - 1 (kb/ks = 0) | (0.1) | (0.3) | relaxation steps xx (kb/ks = 0.1) | "
           "disc-steps/s | ns per disc-step | ns per beam-step (Bond) | cost vs C = 1.1 |")
@@ -75,7 +76,8 @@ def main():
             lat = E.make_periodic_lattice(0, C, packing=packing)
             wd = Path(d) / f"C{C}"
             wd.mkdir()
-            dtc = acclib.lattice_dtcrit(lat, KS, KB, RHO, wd)     # also writes data.lattice
+            # also writes data.lattice; C = 1.1 leaves one rattler without a beam
+            dtc = acclib.lattice_dtcrit(lat, KS, KB, RHO, wd, allow_isolated=True)
             lats[C] = (lat, wd, cost_deck(lat, dtc))
         for _ in range(REPEATS):              # interleaved repeats, minimum per C
             for C in CS:

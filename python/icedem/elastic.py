@@ -35,7 +35,8 @@ import numpy as np
 
 __all__ = ["beam_geometry", "affine_energy", "affine_stiffness", "linear_stiffness",
            "isotropic_moduli", "write_lattice_data", "stable_timestep", "damping_rates",
-           "MODULI_DECK", "measure_moduli", "Lattice", "make_periodic_lattice"]
+           "MODULI_DECK", "moduli_variables", "write_moduli_params", "measure_moduli",
+           "Lattice", "make_periodic_lattice"]
 
 
 # ---------------------------------------------------------------------------
@@ -291,8 +292,14 @@ MODULI_DECK = """\
 #   nchunk    steps per convergence check   maxchunk  most checks
 #   tol       converged when the stress changed by less than tol (relative to
 #             |sxx|+|syy|+|sxy|) over one chunk         cut  ghost cutoff
+#   params    file of "variable NAME index VALUE" lines with defaults for all
+#             of these (default params.lattice, read if it exists; -var wins):
+#             written by examples/moduli/make_lattice.py with data.lattice
 # Output: a line "MODULI mode strain sxx syy sxy steps change" (stress = -P
 # from the bond virial; 2D LAMMPS divides by the area lx*ly).
+variable        params index params.lattice
+variable        have_params equal is_file(${params})
+if "${have_params}" then "include ${params}"
 dimension       2
 units           si
 atom_style      bpm/sphere
@@ -347,9 +354,41 @@ def _run_lmp(deck_path, variables, workdir, nprocs=1, timeout=1800):
                     timeout=timeout).output
 
 
+def moduli_variables(lat, ks, kb, density=1.0, strain=1e-4, mode="xx", tol=1e-7,
+                     nchunk=200, maxchunk=500, dt=None, damping=None, data="data.lattice"):
+    """The ``-var`` values of ``MODULI_DECK`` for lattice ``lat``: dict NAME -> str.
+
+    dt defaults to ``stable_timestep``, (gamma, gammar) to ``damping_rates``
+    (about critical for the longest mode of the box), the ghost cutoff to
+    1.6 x the longest beam (above LAMMPS' 1.5 x bond-length estimate).
+    ``measure_moduli`` passes them on the command line;
+    ``write_moduli_params`` writes them as the deck's params file."""
+    ks, kb = float(ks), float(kb)
+    if dt is None:
+        dt = stable_timestep(lat, ks, kb, density)
+    gamma, gammar = damping if damping is not None else damping_rates(lat, ks, kb, density, dt)
+    cut = max(1.6 * lat.longest_beam(), 1e-3)
+    return {"data": str(data), "ks": repr(ks), "kb": repr(kb), "rho": repr(float(density)),
+            "mode": str(mode), "strain": repr(float(strain)), "dt": repr(float(dt)),
+            "gamma": repr(float(gamma)), "gammar": repr(float(gammar)), "nchunk": str(nchunk),
+            "maxchunk": str(maxchunk), "tol": repr(float(tol)), "cut": repr(float(cut))}
+
+
+def write_moduli_params(path, variables, comment=""):
+    """Write ``variables`` (``moduli_variables``) as "variable NAME index VALUE"
+    lines: the params file that ``MODULI_DECK`` includes when it exists, so
+    that ``lmp -in in.moduli`` runs without -var (a ``-var`` given on the
+    command line still wins over an index variable)."""
+    lines = [f"# {comment}"] if comment else []
+    lines += [f"variable        {k} index {v}" for k, v in variables.items()]
+    Path(path).write_text("\n".join(lines) + "\n")
+    return path
+
+
 def measure_moduli(lat, ks, kb, density=1.0, strain=1e-4, modes=("xx", "yy", "xy"),
                    nprocs=1, tol=1e-7, nchunk=200, maxchunk=500, workdir=None, deck=None,
-                   dt=None, damping=None, strict=True):
+                   dt=None, damping=None, strict=True, allow_isolated=False,
+                   max_overlap=0.02):
     """Run the LAMMPS strain tests of ``MODULI_DECK`` on lattice ``lat`` and
     return a dict: C (3x3 Voigt, columns from the modes run; a missing yy
     column is copied from xx by isotropy), the isotropic Y, nu, C11, C12,
@@ -362,12 +401,14 @@ def measure_moduli(lat, ks, kb, density=1.0, strain=1e-4, modes=("xx", "yy", "xy
     does not converge within maxchunk chunks raises RuntimeError, or with
     strict=False is returned as it is with res["converged"][mode] = False
     (nearly floppy lattices, e.g. kb = 0 with a low coordination, creep
-    towards their relaxed state very slowly)."""
-    ks, kb = float(ks), float(kb)
-    if dt is None:
-        dt = stable_timestep(lat, ks, kb, density)
-    gamma, gammar = damping if damping is not None else damping_rates(lat, ks, kb, density, dt)
-    cut = max(1.6 * lat.longest_beam(), 1e-3)   # above LAMMPS 1.5 x bond-length estimate
+    towards their relaxed state very slowly).  allow_isolated: accept discs
+    without a beam (rattlers of a sparse lattice, e.g. C = 1.1; they carry no
+    stress), otherwise ``icedem.scene.write_data`` refuses the lattice;
+    max_overlap: the largest overlap of a bonded pair it accepts, in units of
+    r1 + r2 (``write_lattice_data``)."""
+    var = moduli_variables(lat, ks, kb, density, strain, tol=tol, nchunk=nchunk,
+                           maxchunk=maxchunk, dt=dt, damping=damping, data="data.lattice")
+    dt, gamma, gammar = float(var["dt"]), float(var["gamma"]), float(var["gammar"])
     tmp = None
     if workdir is None:
         tmp = tempfile.TemporaryDirectory(prefix="icedem_moduli_")
@@ -375,19 +416,15 @@ def measure_moduli(lat, ks, kb, density=1.0, strain=1e-4, modes=("xx", "yy", "xy
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     try:
-        write_lattice_data(workdir / "data.lattice", lat, density)
+        write_lattice_data(workdir / "data.lattice", lat, density,
+                           allow_isolated=allow_isolated, max_overlap=max_overlap)
         deck_path = workdir / "in.moduli"
         deck_path.write_text(MODULI_DECK if deck is None else Path(deck).read_text())
         C = np.zeros((3, 3))
         res = {"steps": {}, "stress": {}, "converged": {}, "change": {}}
         col = {"xx": 0, "yy": 1, "xy": 2}
         for mode in modes:
-            out = _run_lmp(deck_path, {"data": "data.lattice", "ks": repr(ks), "kb": repr(kb),
-                                       "rho": repr(float(density)), "mode": mode,
-                                       "strain": repr(float(strain)), "dt": repr(float(dt)),
-                                       "gamma": repr(gamma), "gammar": repr(gammar),
-                                       "nchunk": nchunk, "maxchunk": maxchunk, "tol": tol,
-                                       "cut": repr(cut)}, workdir, nprocs)
+            out = _run_lmp(deck_path, {**var, "mode": mode}, workdir, nprocs)
             m = re.search(r"^MODULI (\S+) (\S+) (\S+) (\S+) (\S+) (\S+) (\S+)", out, re.M)
             if not m:
                 raise RuntimeError("measure_moduli: no MODULI line in the LAMMPS output:\n"

@@ -17,9 +17,7 @@ STUDIES = sorted(p for p in (ROOT / "studies").iterdir() if p.is_dir()) if (ROOT
 DATED_LOG = re.compile(r"^log\.\d{1,2}[A-Z][a-z]{2}\d{2}\..+")
 # scenes whose study material has not been moved out yet (README still a lab notebook,
 # or no dated LAMMPS log of the deck): the layout test fails there, strictly
-PENDING = {"glacier": "README 13 KB with the reference figures",
-           "slope": "README 7.9 KB, slope scan not yet in studies/",
-           "moduli": "no dated LAMMPS log of in.moduli; calibration series in examples/"}
+PENDING = {"glacier": "README 13 KB with the reference figures"}
 
 
 def _scene(p):
@@ -59,3 +57,43 @@ def test_study_layout(st):
 
 def test_studies_exist():
     assert {p.name for p in STUDIES} >= {"creep-glen", "slab-nye"}
+
+
+# examples whose outputs are checked statically below (the glacier's are run and
+# checked by test_example_outputs.py)
+CLEAN = ("slope", "moduli")
+
+
+def example_outputs(ex):
+    """Names an example writes when run as its README says: the generators'
+    --out/--params defaults, the decks' dump files (``${tag}`` etc. replaced by a
+    value) and LAMMPS' log.lammps."""
+    out = {"log.lammps"}
+    for gen in ex.glob("make_*.py"):
+        out |= set(re.findall(r'add_argument\("--(?:out|params)", default="([^"]+)"',
+                              gen.read_text()))
+    for deck in ex.glob("in.*"):
+        for name in re.findall(r"\bdump\s+\S+\s+\S+\s+\S+\s+\S+\s+(\S+)", deck.read_text()):
+            out.add(re.sub(r"\$\{\w+\}|\$\w", "40", name))
+    return sorted(out)
+
+
+@pytest.mark.parametrize("name", CLEAN)
+def test_example_outputs_are_ignored(name):
+    """Running the example leaves `git status` clean: everything it writes is
+    ignored by git and none of it is tracked."""
+    import shutil
+    import subprocess
+
+    ex = ROOT / "examples" / name
+    out = [str((ex / f).relative_to(ROOT)) for f in example_outputs(ex)]
+    assert len(out) >= 3, out
+    if shutil.which("git") is None or subprocess.run(
+            ["git", "-C", str(ROOT), "rev-parse", "--git-dir"], capture_output=True).returncode:
+        pytest.skip("not a git checkout")
+    p = subprocess.run(["git", "-C", str(ROOT), "check-ignore", "--no-index", *out],
+                       capture_output=True, text=True)
+    assert set(p.stdout.split()) == set(out), sorted(set(out) - set(p.stdout.split()))
+    tracked = subprocess.run(["git", "-C", str(ROOT), "ls-files", "--", *out],
+                             capture_output=True, text=True).stdout.split()
+    assert not tracked, tracked

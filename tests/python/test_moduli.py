@@ -251,3 +251,40 @@ def test_example_deck_is_the_package_deck():
     from pathlib import Path
     deck = Path(__file__).resolve().parents[2] / "examples" / "moduli" / "in.moduli"
     assert deck.read_text() == E.MODULI_DECK
+
+
+
+def test_example_generator_params_run_the_deck_alone(tmp_path):
+    """examples/moduli: make_lattice.py writes data.lattice and params.lattice;
+    `lmp -in in.moduli -var mode xx` (no other -var: the deck includes the
+    params file) gives the stress of the linear solve; a -var on the command
+    line still wins over the file (strain 2e-4 doubles the stress)."""
+    import importlib.util
+    import re
+    import shutil
+    from pathlib import Path
+
+    from icedem.runtime import run_deck
+
+    ex = Path(__file__).resolve().parents[2] / "examples" / "moduli"
+    spec = importlib.util.spec_from_file_location("moduli_make_lattice", ex / "make_lattice.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    lat, var = gen.main(["--n", "250", "--seed", "11", "--out", str(tmp_path / "data.lattice"),
+                         "--params", str(tmp_path / "params.lattice"), "--no-linear"])
+    shutil.copy(ex / "in.moduli", tmp_path)
+    assert "variable        kb index 0.3" in (tmp_path / "params.lattice").read_text()
+    C = E.linear_stiffness(lat.x, lat.pairs, lat.shift, lat.box, KS, 0.3)
+    sig = {}
+    for strain in (None, "2e-4"):
+        args = ["-var", "mode", "xx"] + (["-var", "strain", strain] if strain else [])
+        out = run_deck(tmp_path / "in.moduli", tmp_path, args=args, log="none").output
+        m = re.search(r"^MODULI xx (\S+) (\S+) (\S+)", out, re.M)
+        assert m, out[-2000:]
+        sig[strain] = [float(v) for v in m.groups()]
+    strain, sxx, syy = sig[None]
+    assert strain == 1e-4                            # from params.lattice
+    assert sxx == pytest.approx(1e-4 * C[0, 0], rel=2e-4)
+    assert syy == pytest.approx(1e-4 * C[1, 0], abs=2e-8 * C[0, 0])
+    assert sig["2e-4"][0] == 2e-4                    # the command line wins
+    assert sig["2e-4"][1] == pytest.approx(2 * sxx, rel=1e-3)

@@ -1,4 +1,5 @@
 #!/usr/bin/env python
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Measure the elastic moduli of random periodic beam lattices with LAMMPS
 (in.moduli) and compare with Eq. 8 (doc/model.md section 7).
 
@@ -10,12 +11,19 @@ C66 vs (C11 - C12)/2.  The linear sparse solve (icedem.elastic.
 linear_stiffness) is printed alongside as an independent check.
 
     python measure.py [--n 2000] [--seed 3] [--np 1] [--C 1.1 1.2 1.4 1.6]
-                      [--ratio 0 0.1 0.3] [--json results.json]
-ks = 1 (the moduli scale with ks at fixed kb/ks), disc density 1.
+                      [--ratio 0 0.1 0.3] [--json results.json] [--no-pwave]
+ks = 1 (the moduli scale with ks at fixed kb/ks), disc density 1.  Discs without
+a beam (C = 1.1: one of the 2000, a rattler that carries no stress) are
+allowed.  The deck
+is the example's, ROOT/examples/moduli/in.moduli; the runs happen in
+studies/moduli/output/ (untracked).  Then (unless --no-pwave) the P-wave
+pulse of pwave.py.  Writes the study's one results file, results.json:
+{"moduli": [one row per C and kb/ks], "pwave": {...}}.
 """
 
 import argparse
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -26,6 +34,14 @@ from icedem.lattice import random_disc_packing
 from icedem.moduli import moduli_from_beams
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+DECK = ROOT / "examples" / "moduli" / "in.moduli"
+OUTPUT = HERE / "output"
+
+
+def load_results(path=HERE / "results.json"):
+    """results.json: {"moduli": [rows], "pwave": {...}}."""
+    return json.loads(Path(path).read_text())
 
 
 def main():
@@ -35,8 +51,10 @@ def main():
     ap.add_argument("--np", type=int, default=1, dest="nprocs")
     ap.add_argument("--C", type=float, nargs="+", default=[1.1, 1.2, 1.4, 1.6])
     ap.add_argument("--ratio", type=float, nargs="+", default=[0.0, 0.1, 0.3])
-    ap.add_argument("--json", default=None)
-    ap.add_argument("--workdir", default="run")
+    ap.add_argument("--json", default=str(HERE / "results.json"),
+                    help="results file ('' = none)")
+    ap.add_argument("--no-pwave", action="store_true", help="skip the P-wave pulse")
+    ap.add_argument("--workdir", default=str(OUTPUT / "run"))
     ap.add_argument("--maxchunk", type=int, default=150,
                     help="most convergence checks (200 steps each) per test")
     a = ap.parse_args()
@@ -55,9 +73,9 @@ def main():
         for t in a.ratio:
             ks, kb = 1.0, t
             t1 = time.time()
-            res = E.measure_moduli(lat, ks, kb, nprocs=a.nprocs, deck=HERE / "in.moduli",
-                                   workdir=HERE / a.workdir, maxchunk=a.maxchunk,
-                                   strict=False)
+            res = E.measure_moduli(lat, ks, kb, nprocs=a.nprocs, deck=DECK,
+                                   workdir=a.workdir, maxchunk=a.maxchunk,
+                                   strict=False, allow_isolated=True)
             dt = time.time() - t1
             Y8, nu8, _, _ = moduli_from_beams(ks, kb, lat.rho_b)
             lin = E.isotropic_moduli(E.linear_stiffness(lat.x, lat.pairs, lat.shift, lat.box,
@@ -76,9 +94,14 @@ def main():
                      "  (not converged: change/chunk "
                      + ", ".join(f"{k} {v:.1e}" for k, v in res["change"].items()) + ")"),
                   flush=True)
-    print(f"# total {time.time() - t0:.0f} s")
+    print(f"# total {time.time() - t0:.0f} s", flush=True)
+    out = {"moduli": rows}
+    if not a.no_pwave:
+        sys.path.insert(0, str(HERE))
+        from pwave import measure_pwave
+        out["pwave"] = measure_pwave(nprocs=a.nprocs, workdir=OUTPUT / "pwave")
     if a.json:
-        Path(a.json).write_text(json.dumps(rows, indent=1) + "\n")
+        Path(a.json).write_text(json.dumps(out, indent=1) + "\n")
 
 
 if __name__ == "__main__":
