@@ -1,6 +1,6 @@
 """Command-line interface: ``icedem --help``.
 
-Commands: plugin, moduli, material, fragments, plot, animate, profile.  Errors in the input (missing
+Commands: plugin, moduli, material, plan, fragments, plot, animate, profile.  Errors in the input (missing
 files or columns, bad values) print ``icedem <command>: error: ...`` and exit
 with status 2, without a traceback.
 """
@@ -77,6 +77,26 @@ def _cmd_material(args):
           f"RATE = {card.create_rate:.6g} /s, N = {card.check_every}")
     for note in card.notes:
         print(f"note: {note}")
+    return 0
+
+
+def _cmd_plan(args):
+    import json
+
+    from .plan import make_plan, measure_rate
+
+    rate = None
+    if args.measure:
+        rate = measure_rate(cores=args.cores)
+        print(f"measured here: {rate:.4g} disc-steps/s per core (bare lattice, "
+              f"{args.cores} rank(s))")
+    p = make_plan(args.width, args.height, args.diameter, args.time, cores=args.cores,
+                  scene=args.scene, rate=rate, Y=args.Y, nu=args.nu, rho=args.rho,
+                  tensile_strength=args.tensile_strength, safety=args.safety)
+    print(p.summary())
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(p.to_dict(), f, indent=2)
     return 0
 
 
@@ -251,6 +271,30 @@ def build_parser():
     sp.add_argument("-o", "--out", default="material.in", help="include file (material.in)")
     sp.add_argument("--json", help="also write all inputs and outputs as JSON")
     sp.set_defaults(func=_cmd_material)
+
+    sp = sub.add_parser(
+        "plan", help="plan a run: discs, time step, steps and wall time of a domain",
+        description="Number of discs, time step (material card), steps and expected wall "
+        "time on N cores of a domain at a resolution for a simulated time, with the accuracy "
+        "that resolution gives (doc/material.md, 'Planning a run').")
+    sp.add_argument("--width", type=float, required=True, help="width of the ice (m)")
+    sp.add_argument("--height", type=float, required=True, help="height of the ice (m)")
+    sp.add_argument("--diameter", type=float, required=True, help="mean disc diameter (m)")
+    sp.add_argument("--time", type=float, required=True, help="simulated time (s)")
+    sp.add_argument("--cores", type=int, default=1, help="MPI ranks (default 1)")
+    sp.add_argument("--scene", default="full", choices=("full", "bare"),
+                    help="full: contacts, creep, buoyancy, walls, dumps (default); bare: beams")
+    sp.add_argument("--measure", action="store_true",
+                    help="measure the disc-steps/s of this machine now (a short run) instead "
+                    "of using the benchmark's")
+    sp.add_argument("--Y", type=float, default=9.0e9, help="2D Young's modulus (Pa, 9e9)")
+    sp.add_argument("--nu", type=float, default=0.3, help="Poisson ratio (0.3)")
+    sp.add_argument("--rho", type=float, default=917.0, help="density (kg/m^3, 917)")
+    sp.add_argument("--tensile-strength", dest="tensile_strength", type=float, default=1.0e6,
+                    help="tensile strength (Pa, 1e6)")
+    sp.add_argument("--safety", type=float, default=0.5, help="dt = safety x critical (0.5)")
+    sp.add_argument("--json", help="also write the plan as JSON")
+    sp.set_defaults(func=_cmd_plan)
 
     sp = sub.add_parser(
         "fragments", help="fragment sizes and power-law fit of one dump frame",
