@@ -1,12 +1,13 @@
 """Command-line interface: ``icedem --help``.
 
-Commands: plugin, moduli, material, fragments, plot, animate, profile.  Errors in the input (missing
+Commands: plugin, moduli, material, fragments, plot, animate, profile, calving.  Errors in the input (missing
 files or columns, bad values) print ``icedem <command>: error: ...`` and exit
 with status 2, without a traceback.
 """
 
 import argparse
 import sys
+from pathlib import Path
 
 from . import __version__, plugin_path
 
@@ -188,6 +189,43 @@ def _cmd_profile(args):
     return 0
 
 
+def _cmd_calving(args):
+    from .calving import analyze_calving, write_report
+    from .io import iter_dump, read_break_events
+
+    if not args.dt > 0:
+        raise UserError(f"--dt must be > 0 (got {args.dt:g})")
+    if args.window < 0:
+        raise UserError(f"--window must be >= 0 (got {args.window:g})")
+    if args.every < 1:
+        raise UserError(f"--every must be >= 1 (got {args.every})")
+    frames = list(iter_dump(args.dump))
+    if not frames:
+        raise UserError(f"no frames in {args.dump}")
+    frames[0].require("x", "y", args.radius, args.column)
+    if args.frames:
+        bad = [k for k in args.frames if not -len(frames) <= k < len(frames)]
+        if bad:
+            raise UserError(f"--frames {' '.join(map(str, bad))}: {args.dump} has "
+                            f"{len(frames)} frames")
+    breaks = read_break_events(args.events) if args.events else None
+    res = analyze_calving(frames, args.dt, args.window, min_size=args.min_size,
+                          min_piece=args.min_piece, water=args.water, band=args.band,
+                          size_by=args.size, s_min=args.s_min, n_boot=args.bootstrap,
+                          seed=args.seed, min_tail=args.min_tail, column=args.column,
+                          radius=args.radius, breaks=breaks)
+    files = write_report(res, frames, args.out, snapshot_frames=args.frames,
+                         animation=not args.no_animation,
+                         box=tuple(args.box) if args.box else None, every=args.every,
+                         breaks=breaks, damage_column=args.damage_column,
+                         anim_name=args.animation_name)
+    print(f"# {args.dump}")
+    print(res.summary())
+    print(f"wrote {len(files)} files to {args.out}: " +
+          " ".join(Path(f).name for f in files.values()))
+    return 0
+
+
 _COLOR_HELP = ("disc colour: fragment (the --column labels), speed (from vx vy), damage "
                "(1 - nb/nb0 of the --damage-column, beams per disc, against the first frame), "
                "none, or a column name")
@@ -336,6 +374,56 @@ def build_parser():
     sp.add_argument("--every", type=int, default=1, help="use every K-th frame (default 1)")
     sp.add_argument("--plot", help="write the profile to this PNG")
     sp.set_defaults(func=_cmd_profile)
+
+    sp = sub.add_parser(
+        "calving", help="calving analysis: front, events, size and waiting-time fits, pictures",
+        description="Calving analysis of a dump custom file with a fragment-ID column "
+        "(compute icedem/fragments): front position x_front(t) of the main body (largest "
+        "fragment; median over horizontal bands of the band's largest x + r, bands above "
+        "--water), the pieces leaving the body (icedem.fragments.calving_events) grouped into "
+        "events by --window, the event-size distribution with a power-law fit above s_min "
+        "(KS choice or --s-min) and bootstrap errors, waiting times with an exponential fit "
+        "above the window, snapshots coloured by fragment and by damage, an animation. "
+        "Writes the figures and results.json into --out and prints a summary "
+        "(doc/python.md, icedem.calving).")
+    sp.add_argument("dump", help="dump custom file with id x y radius and the fragment column")
+    sp.add_argument("--events", help="break events (dump local of compute icedem/breaks)")
+    sp.add_argument("--dt", type=float, required=True, help="time step of the run (s)")
+    sp.add_argument("--window", type=float, required=True,
+                    help="pieces leaving within this many seconds of each other form one event")
+    sp.add_argument("--out", required=True, help="output folder")
+    sp.add_argument("--min-size", dest="min_size", type=float, default=1,
+                    help="smallest event kept, in discs (default 1)")
+    sp.add_argument("--min-piece", dest="min_piece", type=float, default=1,
+                    help="pieces of fewer discs are debris, not grouped (default 1: none)")
+    sp.add_argument("--water", type=float, help="water level: front from the subaerial bands; "
+                    "drawn in the pictures")
+    sp.add_argument("--band", type=float, help="band height of the front (default 4 median "
+                    "radii)")
+    sp.add_argument("--size", choices=("discs", "area"), default="discs",
+                    help="event size fitted: discs (discrete) or area (continuous)")
+    sp.add_argument("--s-min", dest="s_min", type=float,
+                    help="s_min of the power law (default: smallest KS distance)")
+    sp.add_argument("--min-tail", dest="min_tail", type=int, default=10,
+                    help="fewest events above a KS candidate s_min (default 10)")
+    sp.add_argument("--bootstrap", type=int, default=1000,
+                    help="bootstrap resamples of the fits (default 1000)")
+    sp.add_argument("--seed", type=int, default=0, help="seed of the bootstrap")
+    sp.add_argument("--frames", type=int, nargs="+",
+                    help="frame indices of the snapshots (default: first, before and at the "
+                    "largest event, last)")
+    sp.add_argument("--box", type=float, nargs=4, metavar=("XLO", "XHI", "YLO", "YHI"),
+                    help="region of snapshots and animation (default: around the front)")
+    sp.add_argument("--no-animation", dest="no_animation", action="store_true",
+                    help="no animation")
+    sp.add_argument("--animation-name", dest="animation_name", default="calving.gif",
+                    help="file name of the animation (default calving.gif; .mp4 with ffmpeg)")
+    sp.add_argument("--every", type=int, default=1, help="every K-th frame in the animation")
+    sp.add_argument("--column", default="c_frag", help="fragment-ID column (default c_frag)")
+    sp.add_argument("--damage-column", dest="damage_column", default="c_nb",
+                    help="beams-per-disc column of the damage snapshots (default c_nb)")
+    sp.add_argument("--radius", default="radius", help="radius column (default radius)")
+    sp.set_defaults(func=_cmd_calving)
     return p
 
 

@@ -52,7 +52,7 @@ def documented_api():
             continue            # another module's name quoted in the text
         kept.append((modname, name))
     assert {"icedem.io", "icedem.fragments", "icedem.analysis", "icedem.plot",
-            "icedem.lattice", "icedem.moduli"} <= mods
+            "icedem.lattice", "icedem.moduli", "icedem.calving"} <= mods
     return kept
 
 
