@@ -1028,6 +1028,7 @@ def plot_snapshots(frames: Sequence[DumpFrame], indices: Sequence[int], color_by
     from .plot import FragmentColors, plot_frame
 
     idx = [i % len(frames) for i in indices]
+    refs = _damage_references(frames, idx, damage_column) if color_by == "damage" else {}
     if box is not None:
         aspect = (box[3] - box[2]) / max(box[1] - box[0], 1e-300)
     else:
@@ -1040,13 +1041,41 @@ def plot_snapshots(frames: Sequence[DumpFrame], indices: Sequence[int], color_by
         fr = frames[k]
         tt = f"t = {(fr.step - step0) * dt:.3g} s, " if dt else ""
         plot_frame(fr, color_by, ax=ax, column=column, damage_column=damage_column,
-                   reference=frames[0], colors=colors, box=box, linewidth=0.05,
+                   reference=refs.get(k, frames[0]), colors=colors, box=box, linewidth=0.05,
                    title=f"{color_by}: {tt}step {fr.step} (frame {k})")
         if water is not None:
             ax.axhline(water, color="tab:blue", lw=0.8)
     fig.tight_layout()
     _save(fig, out, dpi)
     return fig
+
+
+def _damage_references(frames, idx, column):
+    """{frame index: reference frame} for the damage of frames whose atoms
+    differ from the first frame's: nb0 of a disc is its beam count in the
+    first frame it appears in."""
+    from .io import DumpFrame
+
+    ids0 = frames[0].data.get("id")
+    out = {}
+    need = [k for k in idx if ids0 is None or len(frames[k].data.get("id", ())) != len(ids0)
+            or np.any(frames[k].data["id"] != ids0)]
+    if not need or ids0 is None:
+        return out
+    first_id, first_nb = np.zeros(0), np.zeros(0)
+    for fr in frames[:max(need) + 1]:
+        ids = fr.column("id")
+        fresh = ~np.isin(ids, first_id)
+        first_id = np.concatenate([first_id, ids[fresh]])
+        first_nb = np.concatenate([first_nb, fr.column(column)[fresh]])
+    order = np.argsort(first_id)
+    first_id, first_nb = first_id[order], first_nb[order]
+    for k in need:
+        ids = frames[k].column("id")
+        nb0 = first_nb[np.searchsorted(first_id, ids)]
+        out[k] = DumpFrame(frames[k].step, frames[k].box, ["id", column],
+                           {"id": ids, column: nb0})
+    return out
 
 
 def _default_box(frames, result, column="c_frag"):

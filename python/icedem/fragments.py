@@ -739,11 +739,17 @@ def calving_events(frames: Iterable[DumpFrame], column: str = "c_frag",
     k - 1 and are not now; its size is the number of those discs (or the sum
     of their ``weights`` column, e.g. an area).
 
+    Discs are followed by atom ID, so the atoms may change between frames
+    (discs inserted by an inflow, bergs deleted far from the front): a disc
+    deleted simply drops out; a disc first seen outside the body never
+    counts, like one outside the body in the first frame.
+
     Parameters
     ----------
     frames : iterable of icedem.io.DumpFrame
-        Dump frames (same atoms in every frame) with a fragment-ID column
-        (label 0 = a disc without beams, a piece of its own).
+        Dump frames with a fragment-ID column (label 0 = a disc without
+        beams, a piece of its own) and ``id`` (without it, the same atoms in
+        the same order in every frame).
     column : str, optional
         The fragment-ID column.
     weights : str, optional
@@ -763,27 +769,27 @@ def calving_events(frames: Iterable[DumpFrame], column: str = "c_frag",
         before).
     """
     out = []
-    prev_body = ever = ids0 = None
+    prev_body = ever = seen = None      # atom IDs: in the body one frame before, ever out, seen
     for fr in frames:
         lab = np.asarray(fr.column(column)).astype(np.int64)
         ids = fr.column("id").astype(np.int64) if "id" in fr.data else np.arange(len(lab))
-        if ids0 is None:
-            ids0 = ids
-        elif len(ids) != len(ids0) or np.any(ids != ids0):
-            raise ValueError(f"calving_events: the atoms of step {fr.step} differ from the "
-                             "first frame")
+        if len(np.unique(ids)) != len(ids):
+            raise ValueError(f"calving_events: duplicate atom IDs at step {fr.step}")
         keys = np.where(lab == 0, -1 - ids, lab)
         uniq, inv, counts = np.unique(keys, return_inverse=True, return_counts=True)
         inv = inv.ravel()
         in_body = inv == np.argmax(counts)
         w = None if weights is None else np.asarray(fr.column(weights), float)
         if prev_body is None:
-            ever = ~in_body
+            ever = ids[~in_body]
+            seen = ids
         else:
-            new = prev_body & ~in_body
+            new = np.isin(ids, prev_body, assume_unique=True) & ~in_body
             if first_only:
-                new &= ~ever
-            ever |= new
+                new &= ~np.isin(ids, ever, assume_unique=True)
+            fresh = ~np.isin(ids, seen, assume_unique=True)
+            ever = np.union1d(ever, ids[new | (fresh & ~in_body)])
+            seen = np.union1d(seen, ids[fresh])
             if np.any(new):
                 k_new = inv[new]
                 n_new = np.bincount(k_new, minlength=len(uniq))
@@ -792,7 +798,7 @@ def calving_events(frames: Iterable[DumpFrame], column: str = "c_frag",
                 for k in np.nonzero(n_new)[0]:
                     out.append((fr.step, int(uniq[k]), int(n_new[k]), float(w_new[k]),
                                 int(counts[k])))
-        prev_body = in_body
+        prev_body = ids[in_body]
     return np.array(out, dtype=[("step", np.int64), ("key", np.int64), ("size", np.int64),
                                 ("weight", float), ("fragment", np.int64)])
 

@@ -49,10 +49,35 @@ def test_calving_events_repeats_and_weights():
                                               0.5 * (7 + 8 + 10)])
 
 
+def test_calving_events_changing_atoms():
+    """Discs followed by ID: deleted discs drop out, inserted discs count
+    only once they were in the body; the order of the rows does not matter."""
+    fr = _frames(HISTORY)
+    # step 20: the berg 7-9 (by then 7, 8 and the single 9) deleted, two discs
+    # 11 (in the body) and 12 (outside it) inserted
+    keep = np.array([0, 1, 2, 3, 4, 5, 9])
+    for k in range(2, 5):
+        d = {c: v[keep] for c, v in fr[k].data.items()}
+        d["id"] = np.append(d["id"], [11.0, 12.0])
+        d["c_frag"] = np.append(d["c_frag"], [1.0, 0.0])
+        if k == 4:                       # 11 calves with disc 4; 12 never counts
+            d["c_frag"][-2] = 4.0
+        fr[k] = io.DumpFrame(fr[k].step, fr[k].box, list(d), d)
+    ev = fragments.calving_events(fr)
+    assert ev["step"].tolist() == [10, 20, 20, 40]
+    assert ev["size"].tolist() == [3, 1, 1, 2]
+    assert ev["key"].tolist() == [6, -7, -6, 4]
+    # rows in another order give the same events
+    rev = [io.DumpFrame(f.step, f.box, f.columns, {c: v[::-1] for c, v in f.data.items()})
+           for f in fr]
+    ev2 = fragments.calving_events(rev)
+    assert ev2["size"].tolist() == ev["size"].tolist()
+
+
 def test_calving_events_errors():
     fr = _frames(HISTORY[:2])
-    fr[1].data["id"] = fr[1].data["id"][::-1].copy()
-    with pytest.raises(ValueError, match="atoms of step 10 differ"):
+    fr[1].data["id"][1] = fr[1].data["id"][0]
+    with pytest.raises(ValueError, match="duplicate atom IDs at step 10"):
         fragments.calving_events(fr)
     with pytest.raises(io.ColumnError, match="'c_cluster'"):
         fragments.calving_events(_frames(HISTORY), column="c_cluster")

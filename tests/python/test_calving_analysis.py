@@ -311,3 +311,29 @@ def test_cli_end_to_end(tmp_path, capsys):
     rc = cli.main(["calving", str(dump), "--dt", "0.01", "--window", "1", "--out", str(out),
                    "--frames", "500"])
     assert rc == 2 and "--frames 500" in capsys.readouterr().err
+
+
+def test_changing_atoms(tmp_path):
+    """A berg deleted and discs inserted upstream (an inflow): events by atom
+    ID, damage against each disc's first beam count."""
+    n = 12
+    lab = [np.ones(n), np.r_[np.ones(9), [5, 5, 5]], np.r_[np.ones(9), [5, 5, 5]]]
+    nb = [np.full(n, 4.0), np.r_[np.full(9, 4.0), [1, 1, 1]], np.r_[np.full(9, 4.0), [1, 1, 1]]]
+    fr = _frames(lab, x=[np.arange(n) + 2.0 * k * (np.arange(n) >= 9) for k in range(3)],
+                 nb=nb)
+    # frame 3: the berg (ids 10-12) deleted, ids 13, 14 inserted at the back
+    # (2 and 3 beams); disc 9 has lost 2 of its 4 beams and leaves with 13
+    d = {"id": np.r_[np.arange(1, 10), [13, 14]].astype(float),
+         "c_frag": np.r_[np.ones(8), [7], [7], [1]], "x": np.r_[np.arange(9), [-1, -2]],
+         "y": np.zeros(11), "radius": np.full(11, 0.5), "c_nb": np.r_[np.full(8, 4.0), [2, 2, 3]]}
+    fr.append(io.DumpFrame(3 * EVERY, np.zeros((3, 2)), list(d), d))
+    res = calving.analyze_calving(fr, DT, window=0.5, n_boot=10)
+    assert res.pieces["time"].tolist() == [1.0, 3.0]
+    assert res.pieces["size"].tolist() == [3, 1]      # 13 was never in the body: not counted
+    ref = calving._damage_references(fr, [3], "c_nb")[3]
+    from icedem import plot
+    dmg = plot.frame_colors(fr[3], "damage", reference=ref)[0]
+    np.testing.assert_allclose(dmg, np.r_[np.zeros(8), [0.5], [0.0, 0.0]])
+    files = calving.write_report(res, fr, tmp_path / "o", animation=False)
+    assert (tmp_path / "o" / "snapshots_damage.png").stat().st_size > 1000
+    assert set(files) >= {"front", "events", "sizes", "waiting_times", "results"}
