@@ -31,7 +31,9 @@ Definitions (the numbers of ``results.json`` follow them):
   piece joins its event.  Event time = its first piece's time; size = the
   discs leaving (or their area, sum of pi r^2); events of fewer than
   ``min_size`` discs are dropped after grouping.  Consecutive events are
-  therefore more than ``window`` apart.
+  therefore more than ``window`` apart.  The front drop of an event is
+  x_front at the frame before its first piece minus x_front at the frame
+  of its last piece (the advance in between included).
 * **Size distribution** ``bootstrap_power_law``: discrete power law p(s) =
   s^-tau / zeta(tau, s_min) above s_min (continuous form for areas),
   maximum likelihood (``icedem.fragments.fit_power_law``), s_min fixed or
@@ -71,8 +73,8 @@ if TYPE_CHECKING:
 __all__ = ["body_mask", "front_position", "front_series", "detachments", "group_events",
            "waiting_times", "bootstrap_power_law", "SizeFit", "fit_waiting_times",
            "WaitingTimeFit", "analyze_calving", "CalvingResult", "plot_front", "plot_events",
-           "plot_waiting_times", "plot_snapshots", "default_snapshot_frames", "write_report", "PIECE_DTYPE",
-           "EVENT_DTYPE", "FRONT_DTYPE"]
+           "plot_waiting_times", "plot_snapshots", "default_snapshot_frames", "write_report",
+           "PIECE_DTYPE", "EVENT_DTYPE", "FRONT_DTYPE"]
 
 #: rows of ``front_series``
 FRONT_DTYPE = np.dtype([("step", np.int64), ("time", float), ("front", float),
@@ -83,7 +85,7 @@ PIECE_DTYPE = np.dtype([("step", np.int64), ("time", float), ("key", np.int64),
 #: rows of ``group_events``
 EVENT_DTYPE = np.dtype([("step", np.int64), ("time", float), ("t_end", float),
                         ("n_pieces", np.int64), ("size", np.int64), ("area", float),
-                        ("largest_piece", np.int64)])
+                        ("largest_piece", np.int64), ("front_drop", float)])
 
 
 # ---------------------------------------------------------------------------
@@ -274,7 +276,8 @@ def group_events(pieces: np.ndarray, window: float, min_size: float = 1,
         Structured array (``EVENT_DTYPE``), one row per event in time
         order: step and time of the first piece, t_end (time of the last
         piece), n_pieces, size (discs), area (sum of the pieces' weights),
-        largest_piece (discs).
+        largest_piece (discs), front_drop (nan here; ``analyze_calving``
+        fills it).
     """
     if window < 0:
         raise ValueError(f"group_events: window must be >= 0 (got {window:g})")
@@ -299,6 +302,7 @@ def group_events(pieces: np.ndarray, window: float, min_size: float = 1,
     big = np.zeros(n, np.int64)
     np.maximum.at(big, gid, p["size"])
     out["largest_piece"] = big
+    out["front_drop"] = np.nan
     return out[out["size"] >= min_size]
 
 
@@ -663,8 +667,8 @@ class CalvingResult:
         if self.size_fit is not None:
             f = self.size_fit
             lines.append(f"size distribution ({s['size_by']}): tau = {f.tau:.3f} +- "
-                         f"{f.tau_se:.3f} (bootstrap, {f.n_boot}; s_min held: +- {f.tau_se_fixed:.3f}; "
-                         f"{100 * f.level:.0f}% interval "
+                         f"{f.tau_se:.3f} (bootstrap, {f.n_boot}; s_min held: +- "
+                         f"{f.tau_se_fixed:.3f}; {100 * f.level:.0f}% interval "
                          f"{f.tau_lo:.3f} .. {f.tau_hi:.3f}; MLE error {f.tau_se_mle:.3f}), "
                          f"s >= s_min = {f.s_min:g} ({f.s_min_rule}), {f.n_tail} of "
                          f"{f.n_total} events, KS {f.ks:.3f}")
@@ -690,7 +694,8 @@ DEFINITIONS = {
     "debris": "pieces of fewer than min_piece discs: left out before grouping",
     "event": "pieces grouped by single linkage in time: a piece leaving within 'window' s "
              "of the previous one joins its event; time = first piece; size = discs (area "
-             "= sum of pi r^2) leaving; events below min_size discs dropped",
+             "= sum of pi r^2) leaving; events below min_size discs dropped; front_drop = "
+             "x_front at the frame before the first piece - x_front at the last piece's",
     "size_fit": "power law p(s) ~ s^-tau above s_min (discrete Hurwitz-zeta likelihood for "
                 "discs, continuous for areas), maximum likelihood; s_min fixed or by the "
                 "smallest KS distance; bootstrap over events (fit repeated, s_min choice "
@@ -778,6 +783,13 @@ def analyze_calving(frames: Sequence[DumpFrame], dt: float, window: float,
     events = group_events(pieces, window, min_size, min_piece)
     waits = waiting_times(events)
     steps = np.array([fr.step for fr in frames])
+    if len(events):
+        # front retreat of an event: x_front at the frame before its first
+        # piece minus x_front at the frame of its last piece
+        k0 = np.searchsorted(steps, events["step"])
+        k1 = np.searchsorted(steps, steps[0] + np.rint(events["t_end"] / dt).astype(np.int64))
+        k1 = np.minimum(k1, len(steps) - 1)
+        events["front_drop"] = front["front"][np.maximum(k0 - 1, 0)] - front["front"][k1]
     dump_dt = float(np.median(np.diff(steps)) * dt) if len(steps) > 1 else float("nan")
     if len(steps) > 1 and window < dump_dt:
         notes.append(f"window {window:g} s is shorter than the dump interval {dump_dt:g} s: "
@@ -831,7 +843,9 @@ def analyze_calving(frames: Sequence[DumpFrame], dt: float, window: float,
               event_area_total=float(events["area"].sum()),
               event_duration_max=float((events["t_end"] - events["time"]).max())
               if len(events) else 0.0,
-              event_rate=float(len(events) / duration) if duration > 0 else float("nan"))
+              event_rate=float(len(events) / duration) if duration > 0 else float("nan"),
+              front_drop_median=float(np.nanmedian(events["front_drop"]))
+              if len(events) and np.isfinite(events["front_drop"]).any() else float("nan"))
     if breaks is not None:
         nb["breaks"] = int(len(breaks))
         if "mode" in (breaks.dtype.names or ()):

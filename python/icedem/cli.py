@@ -1,8 +1,8 @@
 """Command-line interface: ``icedem --help``.
 
-Commands: plugin, moduli, material, fragments, plot, animate, profile, calving.  Errors in the input (missing
-files or columns, bad values) print ``icedem <command>: error: ...`` and exit
-with status 2, without a traceback.
+Commands: plugin, moduli, material, fragments, plot, animate, profile, calving.
+Errors in the input (missing files or columns, bad values) print ``icedem
+<command>: error: ...`` and exit with status 2, without a traceback.
 """
 
 import argparse

@@ -154,6 +154,10 @@ def test_front_position_on_a_synthetic_body():
     np.testing.assert_allclose(s["front"], expect)
     np.testing.assert_allclose(s["time"], np.arange(10.0))
     assert s["body"].tolist() == [200] * 5 + [170] * 5
+    # the event's front drop: 3 columns less the 0.3 advance of the interval
+    res = calving.analyze_calving(fr, DT, window=0.5, n_boot=0)
+    assert res.events["size"].tolist() == [30]
+    assert res.events["front_drop"][0] == pytest.approx(2.7)
 
 
 def test_size_bootstrap_on_a_known_power_law():
