@@ -366,6 +366,14 @@ class SizeFit:
         Range of s_min chosen in the resamples (equal to s_min when fixed).
     fit : icedem.fragments.PowerLawFit
         The fit itself (``plot.plot_size_distribution`` draws it).
+    lr_exp : float
+        Log-likelihood ratio R = ln L(power law) - ln L(exponential) on the
+        tail (Clauset et al. 2009, section 5): > 0 favours the power law.
+        The exponential is p(s) ∝ exp(-(s - s_min)/m) on s >= s_min
+        (geometric for discrete sizes), m by maximum likelihood.
+    lr_exp_p : float
+        Vuong's two-sided p-value of R (small: the sign of R is
+        significant).
     """
     tau: float
     tau_se: float
@@ -384,6 +392,31 @@ class SizeFit:
     s_min_lo: float
     s_min_hi: float
     fit: PowerLawFit = field(repr=False)
+    lr_exp: float = float("nan")
+    lr_exp_p: float = float("nan")
+
+
+def _lr_power_exponential(tail, tau, s_min, discrete):
+    """Vuong test of the power law against the exponential on the tail."""
+    from scipy import special
+
+    x = np.asarray(tail, float)
+    n = len(x)
+    m = float(np.mean(x - s_min))
+    if n < 2 or not m > 0:
+        return float("nan"), float("nan")
+    if discrete:
+        lp = -tau * np.log(x) - np.log(special.zeta(tau, s_min))
+        q = m / (1.0 + m)                    # geometric: P(s) = (1 - q) q^(s - s_min)
+        le = np.log1p(-q) + (x - s_min) * np.log(q)
+    else:
+        lp = np.log((tau - 1) / s_min) - tau * np.log(x / s_min)
+        le = -np.log(m) - (x - s_min) / m
+    d = lp - le
+    R = float(d.sum())
+    sd = float(d.std())
+    p = float(special.erfc(abs(R) / (np.sqrt(2 * n) * sd))) if sd > 0 else float("nan")
+    return R, p
 
 
 def bootstrap_power_law(sizes: ArrayLike, s_min: float | None = None,
@@ -448,9 +481,10 @@ def bootstrap_power_law(sizes: ArrayLike, s_min: float | None = None,
         # the same fit with s_min held: fragments.fit_power_law's own bootstrap
         se_fixed = fit_power_law(s, s_min=fit.s_min, discrete=discrete, n_boot=n_boot,
                                  seed=seed + 1).tau_err
+    lr, lr_p = _lr_power_exponential(s[s >= fit.s_min], fit.tau, fit.s_min, fit.discrete)
     return SizeFit(fit.tau, se, lo, hi, level, (fit.tau - 1) / np.sqrt(fit.n_tail), fit.s_min,
                    "fixed" if s_min is not None else "ks", fit.n_tail, fit.n_total,
-                   fit.discrete, fit.ks, len(taus), float(se_fixed), slo, shi, fit)
+                   fit.discrete, fit.ks, len(taus), float(se_fixed), slo, shi, fit, lr, lr_p)
 
 
 @dataclass
@@ -671,7 +705,8 @@ class CalvingResult:
                          f"{f.tau_se_fixed:.3f}; {100 * f.level:.0f}% interval "
                          f"{f.tau_lo:.3f} .. {f.tau_hi:.3f}; MLE error {f.tau_se_mle:.3f}), "
                          f"s >= s_min = {f.s_min:g} ({f.s_min_rule}), {f.n_tail} of "
-                         f"{f.n_total} events, KS {f.ks:.3f}")
+                         f"{f.n_total} events, KS {f.ks:.3f}; against an exponential: "
+                         f"R = {f.lr_exp:.2f}, p = {f.lr_exp_p:.2g}")
         if self.wait_fit is not None:
             w = self.wait_fit
             lines.append(f"waiting times: {w.n}, mean {w.mean:.4g} +- {w.mean_se:.2g} s, CV "
@@ -699,7 +734,9 @@ DEFINITIONS = {
     "size_fit": "power law p(s) ~ s^-tau above s_min (discrete Hurwitz-zeta likelihood for "
                 "discs, continuous for areas), maximum likelihood; s_min fixed or by the "
                 "smallest KS distance; bootstrap over events (fit repeated, s_min choice "
-                "included), standard error = std of the resampled tau, percentile interval",
+                "included), standard error = std of the resampled tau, percentile interval; "
+                "lr_exp = ln L(power law) - ln L(exponential above s_min) on the tail, "
+                "lr_exp_p = Vuong's p-value",
     "wait_fit": "waiting times = differences of event times; exponential p(dt) = rate "
                 "exp(-rate (dt - w)), dt > w, w = window; 1/rate = mean - w; bootstrap "
                 "errors; CV = std/mean",

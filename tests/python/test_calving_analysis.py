@@ -182,6 +182,14 @@ def test_size_bootstrap_on_a_known_power_law():
     g = calving.bootstrap_power_law(z, n_boot=200, seed=2)
     assert g.discrete and g.s_min_rule == "ks"
     assert abs(g.tau - 2.2) < 3 * g.tau_se
+    # the likelihood ratio favours the power law over an exponential, significantly
+    assert f.lr_exp > 0 and f.lr_exp_p < 0.01
+    assert g.lr_exp > 0 and g.lr_exp_p < 0.01
+    # and the exponential for exponential sizes (discrete: geometric)
+    e = calving.bootstrap_power_law(1 + rng.geometric(0.1, 300) - 1.0, s_min=1, n_boot=0)
+    assert e.lr_exp < 0 and e.lr_exp_p < 0.01
+    ec = calving.bootstrap_power_law(1 + rng.exponential(5.0, 300), s_min=1.0, n_boot=0)
+    assert ec.lr_exp < 0 and ec.lr_exp_p < 0.01
     # re-choosing s_min can only add spread (tolerance for the resampling noise)
     assert g.tau_se >= 0.8 * g.tau_se_fixed
     assert g.s_min_lo <= g.s_min <= g.s_min_hi
