@@ -199,10 +199,17 @@ def _cmd_calving(args):
         raise UserError(f"--window must be >= 0 (got {args.window:g})")
     if args.every < 1:
         raise UserError(f"--every must be >= 1 (got {args.every})")
-    frames = list(iter_dump(args.dump))
+    keep = {"id", "x", "y", args.radius, args.column, args.damage_column}
+    frames = []
+    for fr in iter_dump(args.dump):
+        if not frames:
+            fr.require("x", "y", args.radius, args.column)
+        # only the columns used (a long glacier run holds many frames)
+        fr.data = {c: v for c, v in fr.data.items() if c in keep}
+        fr.columns = [c for c in fr.columns if c in keep]
+        frames.append(fr)
     if not frames:
         raise UserError(f"no frames in {args.dump}")
-    frames[0].require("x", "y", args.radius, args.column)
     if args.frames:
         bad = [k for k in args.frames if not -len(frames) <= k < len(frames)]
         if bad:
