@@ -357,7 +357,8 @@ class SizeFit:
     ks : float
         KS distance of the fit on the tail.
     n_boot : int
-        Bootstrap resamples used (failed refits left out).
+        Bootstrap resamples used (refits that fail or give an infinite tau,
+        a resampled tail all at s_min, left out).
     tau_se_fixed : float
         Bootstrap standard error with s_min held at its value (the tail
         resampled only): equal to ``tau_se`` for a fixed s_min; for the KS
@@ -456,17 +457,21 @@ def bootstrap_power_law(sizes: ArrayLike, s_min: float | None = None,
     if discrete is None:
         discrete = bool(len(s) and np.all(s == np.round(s)))
     mt = min(min_tail, max(2, len(s) // 2))
-    fit = fit_power_law(s, s_min=s_min, discrete=discrete, n_boot=0, min_tail=mt)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fit = fit_power_law(s, s_min=s_min, discrete=discrete, n_boot=0, min_tail=mt)
     taus, smins = [], []
     rng = np.random.default_rng(seed)
     for _ in range(n_boot):
         b = s[rng.integers(0, len(s), len(s))]
         try:
-            f = fit_power_law(b, s_min=s_min, discrete=discrete, n_boot=0, min_tail=mt)
+            # a resampled tail all at s_min has no finite continuous MLE: left out
+            with np.errstate(divide="ignore", invalid="ignore"):
+                f = fit_power_law(b, s_min=s_min, discrete=discrete, n_boot=0, min_tail=mt)
         except ValueError:           # fewer than 2 resampled sizes >= s_min
             continue
-        taus.append(f.tau)
-        smins.append(f.s_min)
+        if np.isfinite(f.tau):
+            taus.append(f.tau)
+            smins.append(f.s_min)
     taus = np.array(taus)
     q = (0.5 * (1 - level), 0.5 * (1 + level))
     if len(taus) >= 2:
@@ -479,8 +484,9 @@ def bootstrap_power_law(sizes: ArrayLike, s_min: float | None = None,
     se_fixed = se
     if s_min is None and n_boot and fit.n_tail >= 2:
         # the same fit with s_min held: fragments.fit_power_law's own bootstrap
-        se_fixed = fit_power_law(s, s_min=fit.s_min, discrete=discrete, n_boot=n_boot,
-                                 seed=seed + 1).tau_err
+        with np.errstate(divide="ignore", invalid="ignore"):
+            se_fixed = fit_power_law(s, s_min=fit.s_min, discrete=discrete, n_boot=n_boot,
+                                     seed=seed + 1).tau_err
     lr, lr_p = _lr_power_exponential(s[s >= fit.s_min], fit.tau, fit.s_min, fit.discrete)
     return SizeFit(fit.tau, se, lo, hi, level, (fit.tau - 1) / np.sqrt(fit.n_tail), fit.s_min,
                    "fixed" if s_min is not None else "ks", fit.n_tail, fit.n_total,

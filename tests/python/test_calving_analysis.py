@@ -190,6 +190,11 @@ def test_size_bootstrap_on_a_known_power_law():
     assert e.lr_exp < 0 and e.lr_exp_p < 0.01
     ec = calving.bootstrap_power_law(1 + rng.exponential(5.0, 300), s_min=1.0, n_boot=0)
     assert ec.lr_exp < 0 and ec.lr_exp_p < 0.01
+    # a resampled tail all at s_min (no finite MLE) is left out, not an infinite error
+    deg = np.r_[np.ones(16), [1.5, 2.0, 4.0, 9.0]]
+    with np.errstate(all="raise"):
+        d = calving.bootstrap_power_law(deg, s_min=1.0, discrete=False, n_boot=1000, seed=3)
+    assert np.isfinite(d.tau_se) and d.n_boot < 1000
     # re-choosing s_min can only add spread (tolerance for the resampling noise)
     assert g.tau_se >= 0.8 * g.tau_se_fixed
     assert g.s_min_lo <= g.s_min <= g.s_min_hi
