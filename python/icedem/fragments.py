@@ -769,27 +769,36 @@ def calving_events(frames: Iterable[DumpFrame], column: str = "c_frag",
         before).
     """
     out = []
-    prev_body = ever = seen = None      # atom IDs: in the body one frame before, ever out, seen
+    # per atom ID: in the body one frame before, ever left it (or first seen
+    # outside it), seen before
+    prev_body = ever = seen = np.zeros(0, bool)
+    first = True
     for fr in frames:
         lab = np.asarray(fr.column(column)).astype(np.int64)
         ids = fr.column("id").astype(np.int64) if "id" in fr.data else np.arange(len(lab))
-        if len(np.unique(ids)) != len(ids):
+        if len(ids) and ids.min() < 0:
+            raise ValueError(f"calving_events: negative atom IDs at step {fr.step}")
+        top = int(ids.max()) + 1 if len(ids) else 0
+        if np.count_nonzero(np.bincount(ids, minlength=top) > 1):
             raise ValueError(f"calving_events: duplicate atom IDs at step {fr.step}")
+        if top > len(seen):
+            grow = top - len(seen)
+            prev_body, ever, seen = (np.concatenate([a, np.zeros(grow, bool)])
+                                     for a in (prev_body, ever, seen))
         keys = np.where(lab == 0, -1 - ids, lab)
         uniq, inv, counts = np.unique(keys, return_inverse=True, return_counts=True)
         inv = inv.ravel()
         in_body = inv == np.argmax(counts)
         w = None if weights is None else np.asarray(fr.column(weights), float)
-        if prev_body is None:
-            ever = ids[~in_body]
-            seen = ids
+        if first:
+            ever[ids[~in_body]] = True
+            first = False
         else:
-            new = np.isin(ids, prev_body, assume_unique=True) & ~in_body
+            new = prev_body[ids] & ~in_body
             if first_only:
-                new &= ~np.isin(ids, ever, assume_unique=True)
-            fresh = ~np.isin(ids, seen, assume_unique=True)
-            ever = np.union1d(ever, ids[new | (fresh & ~in_body)])
-            seen = np.union1d(seen, ids[fresh])
+                new &= ~ever[ids]
+            fresh = ~seen[ids]
+            ever[ids[new | (fresh & ~in_body)]] = True
             if np.any(new):
                 k_new = inv[new]
                 n_new = np.bincount(k_new, minlength=len(uniq))
@@ -798,7 +807,9 @@ def calving_events(frames: Iterable[DumpFrame], column: str = "c_frag",
                 for k in np.nonzero(n_new)[0]:
                     out.append((fr.step, int(uniq[k]), int(n_new[k]), float(w_new[k]),
                                 int(counts[k])))
-        prev_body = ids[in_body]
+        seen[ids] = True
+        prev_body[:] = False
+        prev_body[ids[in_body]] = True
     return np.array(out, dtype=[("step", np.int64), ("key", np.int64), ("size", np.int64),
                                 ("weight", float), ("fragment", np.int64)])
 
