@@ -743,7 +743,8 @@ DEFINITIONS = {
                 "included), standard error = std of the resampled tau, percentile interval; "
                 "lr_exp = ln L(power law) - ln L(exponential above s_min) on the tail, "
                 "lr_exp_p = Vuong's p-value",
-    "wait_fit": "waiting times = differences of event times; exponential p(dt) = rate "
+    "wait_fit": "waiting times = differences of event times (multiples of the dump "
+                "interval: times are those of the frames); exponential p(dt) = rate "
                 "exp(-rate (dt - w)), dt > w, w = window; 1/rate = mean - w; bootstrap "
                 "errors; CV = std/mean",
 }
