@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Stability of a grounded ice cliff: the stress-limit estimate and a bisection.
 
-The estimate follows Bassis & Walker (2012, Proc. R. Soc. A 468, 913-931):
+The estimate follows Bassis & Walker (2012, Proc. R. Soc. A, doi:10.1098/rspa.2011.0422):
 the depth-integrated longitudinal force balance at a vertical, grounded
 calving front of ice thickness H in water of depth D gives the
 depth-averaged longitudinal deviatoric stress
