@@ -29,8 +29,8 @@ def plugin_path() -> str:
 
 # Submodules as attributes (``import icedem; icedem.runtime.lammps()``), imported
 # on first use so that ``import icedem`` stays cheap (no numpy/MDAnalysis/matplotlib).
-_SUBMODULES = ("analysis", "calibrate", "calving", "cli", "elastic", "fragments", "io",
-               "lattice", "material", "moduli", "plot", "runtime", "scene")
+_SUBMODULES = ("analysis", "calibrate", "calving", "cli", "cliff", "elastic", "fragments",
+               "io", "lattice", "material", "moduli", "plan", "plot", "runtime", "scene")
 
 
 def __getattr__(name):

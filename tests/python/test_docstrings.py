@@ -52,7 +52,8 @@ def documented_api():
             continue            # another module's name quoted in the text
         kept.append((modname, name))
     assert {"icedem.io", "icedem.fragments", "icedem.analysis", "icedem.plot",
-            "icedem.lattice", "icedem.moduli", "icedem.calving"} <= mods
+            "icedem.lattice", "icedem.moduli", "icedem.calving", "icedem.plan",
+            "icedem.cliff", "icedem.material"} <= mods
     return kept
 
 
