@@ -1,166 +1,173 @@
 #!/usr/bin/env python3
-"""Build the disc lattice of the glacier scene (in.glacier).
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Build the glacier of in.glacier from a surface and a bed profile, in physical units.
 
-A grounded, marine-terminating glacier front in 2D: a slab of ice of length
-L and thickness H resting on a flat bed at y = 0, ending in a vertical cliff
-at x = L, with an optional melt notch cut into the cliff at the water line.
+Geometry (icedem.scene): a jittered triangular lattice of spacing a, cut to
+the ice between the bed and the surface profile (icedem.scene.cut_glacier;
+two-column tables x y, default surface.txt and bed.txt), from the back wall
+at x = 0 to the vertical front at the last x of the surface table.  The
+discs next to the bed sit a/2 from it and those next to the back wall a/2
+from it (no jitter towards a wall), so the walls bound their radii like the
+lattice bounds the others; radii grow until each disc touches its closest
+neighbour (no overlap); beams by Delaunay + C (Eq. 7).  icedem.scene.write_data
+checks that every disc has a beam and the bed, surface, front and back rows
+are bonded like the interior.
 
-Built with the scene layer (icedem.scene).  Discs: centres on a triangular
-lattice of spacing a, each moved by a random offset (uniform, +-jitter*a),
-except towards the bed and the back wall: the bed row sits flat at y = a/2
-and the first disc of every even row at x = a/2 (see build()); radii grown
-until each disc touches its closest neighbour surface or a wall (no
-overlaps: a broken beam must not release an overlap), polydisperse.
-Beams: Delaunay edges of the centres with d <= C (r1 + r2) (Eq. 7,
-icedem.scene.join_beams, scipy/Qhull), over the final cut.  The data file
-is written by icedem.scene.write_data, which checks that every disc has a
-beam and the bed, surface, cliff and back rows are bonded like the interior
-(the script prints their beams per disc).  Beam stiffness from Eq. 8
-inverted for the target Y and nu with the lattice's measured rho_b
-(icedem.moduli.beams_from_moduli); a random lattice is softer than Eq. 8
-(doc/moduli.md), so Y here is nominal.
+Material (icedem.material.make_card on the written lattice): real ice, Y and
+nu as 2D plane-stress moduli, rho, tensile strength, Glen n and A (from T or
+given) and the creep time-acceleration factor.  The card's include text (density, ghost cutoff, bond and pair styles with their
+coefficients, time step; the creep fix as a comment) goes to the material
+file, the card's numbers and the scene's geometry as LAMMPS variables to the
+params file; in.glacier includes both.
 
-Writes DATA (atom_style bpm/sphere with bonds) and PARAMS (LAMMPS variables
-included by in.glacier: ks kb smu bmu, contact and wall coefficients, the
-time step from the axial critical step, the lattice geometry).
-
-    make_glacier.py [--length 600] [--thickness 120] [--spacing 2.5] [--water 100]
-                    [--notch-depth 40] [--notch-height 15] [--Y 1e9] [--nu 0.3]
-                    [--C 1.2] [--seed 2015] [--old-walls] [-o glacier.data]
-                    [--params glacier.params]
+    make_glacier.py [--surface surface.txt] [--bed bed.txt] [--length L] [--spacing 4.5]
+                    [--water 110] [--Y 9e9] [--nu 0.3] [--tensile 1e6] [--T 263.15 | --A A]
+                    [--acceleration 1000] [-o glacier.data] [--params glacier.params]
 """
 
 import argparse
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from icedem import scene as S
-from icedem.moduli import beams_from_moduli
+from icedem.material import make_card
 
-RHO = 917.0
+HERE = Path(__file__).resolve().parent
 
 
-def build(length, thickness, a, jitter, notch_depth, notch_height, water, seed,
-          flat_walls=True):
-    """Disc centres and radii of the glacier (the scene layer, icedem.scene).
+def read_profile(path):
+    """(K, 2) points x, y of a two-column table (# comments), sorted by x."""
+    p = np.loadtxt(path, comments="#", ndmin=2)
+    if p.shape[1] != 2 or len(p) < 2:
+        raise SystemExit(f"make_glacier.py: {path}: need two columns x y and at least two rows")
+    return p[np.argsort(p[:, 0])]
 
-    Sites of a triangular lattice (spacing a, rows at h (j + 1/2)), each moved
-    uniformly in the square +-jitter a; the melt notch is cut before the
-    radii and the beams are made, so its faces are bonded like the interior.
-    Radii grow until each disc touches its closest neighbour surface, and
-    the bed (y = 0) and the back wall (x = 0) bound them too.
 
-    flat_walls (the default since the scene layer): the discs next to a
-    wall sit a/2 from it without jitter towards it (the bed row at y = a/2,
-    its x jitter kept; the first disc of every even row at x = a/2, its y
-    jitter kept), so the wall bounds their radii at a/2 like the lattice
-    bounds the others.  With the first version's rows (flat_walls=False)
-    the bed clipped the bed row's radii to 0.88-1.28 m against 1.16 m
-    inside, and the C rule left the bed row with 2.57 beams per disc (13 of
-    13 086 discs with none, 42 with one); the back wall did the same to a
-    few discs (one without a beam in a 100 m long glacier).
+def build(surface, bed, a, jitter, seed, length=None):
+    """Centres, radii, the straight bed (y0, slope), the front x and the profiles.
+
+    surface, bed: (K, 2) tables.  The front is the last x of the surface;
+    length (optional) keeps only the last `length` m before the front (the
+    profiles are shifted so that the back wall is at x = 0).
     """
+    front = float(surface[-1, 0])
+    back = float(surface[0, 0]) if length is None else front - float(length)
+    surface = surface - [back, 0.0]
+    bed = bed - [back, 0.0]
+    front -= back
+    slope, y0 = np.polyfit(bed[:, 0], bed[:, 1], 1)
+    if np.max(np.abs(bed[:, 1] - (y0 + slope * bed[:, 0]))) > 1e-6 * max(1.0, front):
+        raise SystemExit("make_glacier.py: the bed table must be a straight line (the bed wall "
+                         "of in.glacier is a plane)")
+    nrm = math.hypot(1.0, slope)
+    bed_d = lambda p: (p[:, 1] - (y0 + slope * p[:, 0])) / nrm     # noqa: E731
     rng = np.random.default_rng(seed)
-    nx, ny = int(length / a), int(thickness / (a * math.sqrt(3.0) / 2.0))
-    x = S.jitter_square(S.triangular_sites(nx, ny, a, shift=(0.5, 0.5)), jitter * a, rng)
-    if flat_walls:
-        x[:nx, 1] = 0.5 * a                 # bed row, on the bed
-        x[np.arange(0, ny, 2) * nx, 0] = 0.5 * a   # first disc of the even rows, on the back wall
-    x = x[S.cut_notch(x, length, notch_depth, water, notch_height)]
-    # no two discs overlap (a broken beam must not release an overlap)
-    r = S.radii_grow(x, rng, wall=np.minimum(x[:, 0], x[:, 1]))
+    ylo = min(y0, y0 + slope * front)
+    ytop = float(np.max(surface[:, 1]))
+    h = a * S.SQRT3_2
+    nx, ny = int(front / a) + 2, int((ytop - ylo) / h) + 2
+    x = S.triangular_sites(nx, ny, a, shift=(0.5, 0.5 * a / h))   # row 0 at a/2 above ylo
+    x[:, 1] += ylo
+    x = S.jitter_square(x, jitter * a, rng)
+    d = bed_d(x)
+    x = x[(d > 0.25 * a) & (x[:, 0] >= 0.25 * a)]
+    # the bed row a/2 above the bed, the back column a/2 from the back wall
+    d = bed_d(x)
+    low = d < 0.75 * a
+    x[low] += np.outer(0.5 * a - d[low], [-slope / nrm, 1.0 / nrm])
+    x[x[:, 0] < 0.75 * a, 0] = 0.5 * a
+    x = x[S.cut_glacier(x, surface, lambda u: y0 + slope * u, front=front)]
+    r = S.radii_grow(x, rng, wall=np.minimum(x[:, 0], bed_d(x)))
     if np.any(r < 0.2 * a):
         raise RuntimeError("a disc came out smaller than 0.2 a (jitter too large?)")
-    return x, r
+    return x, r, (y0, slope), front, surface, bed
 
 
-def boundary_groups(x, a):
-    """Bed, surface, front and back rows of the scene: the discs within 3/4
-    of a row spacing h (bed, surface) or of the spacing a (cliff, back wall)
-    of each side."""
-    h = a * math.sqrt(3.0) / 2.0
-    w = {"bed": 0.75 * h, "surface": 0.75 * h, "front": 0.75 * a, "back": 0.75 * a}
-    return S.edge_groups(x, w, ("bed", "surface", "front", "back"))
+def boundary_groups(x, a, surface, bed_line, front):
+    """Bed, surface, front and back rows (3/4 of a row spacing; the front 3/4 a, the back 5/4 a)."""
+    h = a * S.SQRT3_2
+    y0, slope = bed_line
+    g = S.profile_groups(x, 0.75 * h, surface=surface, bed=lambda u: y0 + slope * u)
+    g["front"] = x[:, 0] > front - 0.75 * a
+    g["back"] = x[:, 0] < 1.25 * a      # the zig-zag column: discs at a/2 (even rows) and a (odd)
+    return g
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--length", type=float, default=600.0)
-    ap.add_argument("--thickness", type=float, default=120.0)
-    ap.add_argument("--spacing", type=float, default=2.5)
+    ap.add_argument("--surface", default=str(HERE / "surface.txt"), help="table x y of the surface")
+    ap.add_argument("--bed", default=str(HERE / "bed.txt"), help="table x y of the bed (a line)")
+    ap.add_argument("--length", type=float, default=None,
+                    help="keep only the last LENGTH m before the front (smaller scenes)")
+    ap.add_argument("--spacing", type=float, default=5.0, help="lattice spacing a (m)")
     ap.add_argument("--jitter", type=float, default=0.08)
-    ap.add_argument("--water", type=float, default=100.0)
-    ap.add_argument("--notch-depth", type=float, default=40.0)
-    ap.add_argument("--notch-height", type=float, default=15.0)
-    ap.add_argument("--Y", type=float, default=1.0e9)
-    ap.add_argument("--nu", type=float, default=0.3)
     ap.add_argument("--C", type=float, default=1.2)
-    ap.add_argument("--damping", type=float, default=0.1,
-                    help="beam damping as a fraction of the axial/rotational critical value")
+    ap.add_argument("--water", type=float, default=100.0, help="water level above y = 0 (m)")
+    ap.add_argument("--Y", type=float, default=9.0e9, help="2D (plane-stress) Young's modulus (Pa)")
+    ap.add_argument("--nu", type=float, default=0.3)
+    ap.add_argument("--rho", type=float, default=917.0)
+    ap.add_argument("--tensile", type=float, default=1.0e6, help="tensile strength (Pa)")
+    ap.add_argument("--n", type=float, default=3.0, help="Glen exponent")
+    ap.add_argument("--T", type=float, default=263.15, help="ice temperature (K) for Glen's A")
+    ap.add_argument("--A", type=float, default=None, help="Glen's A (Pa^-n s^-1), instead of T")
+    ap.add_argument("--acceleration", type=float, default=100.0,
+                    help="creep time-acceleration factor (multiplies the viscous rates)")
+    ap.add_argument("--damping", type=float, default=0.1)
+    ap.add_argument("--safety", type=float, default=0.5, help="time step / critical step")
     ap.add_argument("--seed", type=int, default=2015)
     ap.add_argument("--sea-extent", type=float, default=300.0,
-                    help="open water in front of the cliff (box size)")
-    ap.add_argument("--old-walls", action="store_true",
-                    help="the first version's jittered bed row and back column "
-                         "(under-bonded: write_data refuses it)")
+                    help="open water in front of the cliff (box size, m)")
     ap.add_argument("-o", "--output", default="glacier.data")
-    ap.add_argument("--params", default="glacier.params")
+    ap.add_argument("--params", default="glacier.params", help="the scene's and the card's numbers")
+    ap.add_argument("--material", default="glacier.material", help="the card's include file")
     a = ap.parse_args(argv)
 
-    x, r = build(a.length, a.thickness, a.spacing, a.jitter, a.notch_depth, a.notch_height,
-                 a.water, a.seed, flat_walls=not a.old_walls)
-    n = len(x)
-    # no two discs overlap (a broken beam must not release an overlap)
-    close = cKDTree(x).query_pairs(2.0 * r.max(), output_type="ndarray")
-    gap = np.hypot(*(x[close[:, 1]] - x[close[:, 0]]).T) - r[close[:, 0]] - r[close[:, 1]]
-    assert gap.min() >= 0.0, gap.min()
+    surf0, bed0 = read_profile(a.surface), read_profile(a.bed)
+    x, r, (y0, slope), front, surface, bed = build(surf0, bed0, a.spacing, a.jitter, a.seed,
+                                                   a.length)
     pairs = S.join_beams(x, r, a.C)
-    area = a.length * a.thickness
-    rho_b = len(pairs) / area
-    ks, kb = beams_from_moduli(a.Y, a.nu, rho_b)
-    l0 = np.hypot(*(x[pairs[:, 1]] - x[pairs[:, 0]]).T)
-    m = RHO * math.pi * r ** 2
-    m_eff = np.median(m[pairs[:, 0]] * m[pairs[:, 1]] /
-                      (m[pairs[:, 0]] + m[pairs[:, 1]]))
-    lmed = float(np.median(l0))
-    k_ax = ks / lmed ** 2
-    smu = a.damping * 2.0 * math.sqrt(m_eff * k_ax)
-    inertia = 0.5 * np.median(m) * np.median(r) ** 2
-    bmu = a.damping * 2.0 * math.sqrt(inertia * kb) if kb > 0 else 0.0
-    # explicit step: omega_max^2 ~ z k_ax / m_min (z ~ 6 beams); keep a factor 5 margin
-    z = 2.0 * len(pairs) / n
-    mmin = float(m.min())
-    dt = 0.2 * 2.0 / math.sqrt(2.0 * z * ks / float(l0.min()) ** 2 / mmin)
-    rmax = float(r.max())
-    zmean = z
-
-    lo_x, hi_x = -5.0, a.length + a.sea_extent
-    lo_y, hi_y = -5.0, a.thickness + 60.0
+    lo_x, hi_x = -0.5 * a.spacing, front + a.sea_extent
+    lo_y = min(y0, y0 + slope * hi_x) - 5.0
+    hi_y = float(surface[:, 1].max()) + 60.0
     stats = S.write_data(a.output, x, r, pairs, (lo_x, hi_x, lo_y, hi_y),
-                         title=f"ICEDEM glacier front: L={a.length} H={a.thickness} "
-                               f"a={a.spacing} C={a.C} seed={a.seed}",
+                         title=f"ICEDEM glacier: front {front:g} m, a={a.spacing} C={a.C} "
+                               f"seed={a.seed}",
                          extra_bonds=8, extra_special=16, fmt=".10g",
-                         boundary=boundary_groups(x, a.spacing))
+                         boundary=boundary_groups(x, a.spacing, surface, (y0, slope), front))
+    T = None if a.A is not None else a.T
+    card = make_card(a.output, Y=a.Y, nu=a.nu, rho=a.rho, tensile_strength=a.tensile, n=a.n,
+                     A=a.A, T=T, damping=a.damping, acceleration=a.acceleration,
+                     safety=a.safety, stiffness="eq8")
+    thick = np.interp(front, surface[:, 0], surface[:, 1]) - (y0 + slope * front)
+    args = " ".join(argv if argv is not None else sys.argv[1:])
+    with open(a.material, "w") as fh:
+        fh.write(f"# written by make_glacier.py {args}\n")
+        fh.write(card.include_text(creep=False))
     with open(a.params, "w") as fh:
-        fh.write(f"# written by make_glacier.py {' '.join(argv or sys.argv[1:])}\n")
-        fh.write(f"# {n} discs, {len(pairs)} beams, mean coordination {zmean:.3f}, "
-                 f"rho_b = {rho_b:.5g} /m^2, r = {r.min():.3g}..{rmax:.3g} m\n")
-        fh.write(f"# Eq. 8 for Y = {a.Y:g} Pa, nu = {a.nu}: ks = {ks:.6g} J, kb = {kb:.6g} J\n")
-        for name, val in (("ks", ks), ("kb", kb), ("smu", smu), ("bmu", bmu),
-                          ("dt", dt), ("rmax", rmax), ("C", a.C), ("glacier_length", a.length),
-                          ("glacier_thickness", a.thickness), ("water_level", a.water),
-                          ("kcontact", ks), ("gcontact", smu),
+        fh.write(f"# written by make_glacier.py {args}\n")
+        fh.write("# the card's numbers (see the material file) and the scene, for in.glacier\n")
+        for name, val in (("ks", card.ks), ("kb", card.kb), ("smu", card.s_mu),
+                          ("bmu", card.b_mu), ("sigc", card.break_threshold),
+                          ("gamma_n", card.gamma_n), ("dt", card.dt), ("dt_crit", card.dt_crit),
+                          ("creep_every", card.check_every), ("nu0", card.nu0),
+                          ("Ecreep", card.E_creep), ("Cnew", card.C_new),
+                          ("renew", card.create_rate), ("maxbeams", card.maxbeams),
+                          ("A_eff", card.A_effective), ("accel", a.acceleration),
+                          ("rmax", float(r.max())), ("water_level", a.water),
+                          ("front0", front), ("front_thickness", thick),
+                          ("bed_y0", y0), ("bed_slope", slope),
                           ("xlo_box", lo_x), ("xhi_box", hi_x)):
             fh.write(f"variable {name} equal {val:.10g}\n")
-    rows = ", ".join(f"{k} {v[0]:.2f} ({v[1]} discs)" for k, v in stats["z_boundary"].items())
-    print(f"{n} discs, {len(pairs)} beams (mean coordination {zmean:.2f}), rho_b = {rho_b:.4g}, "
-          f"ks = {ks:.4g}, kb = {kb:.4g}, dt = {dt:.3g} s -> {a.output}, {a.params}")
-    print(f"beams per disc: interior {stats['z_interior']:.2f}, {rows}; "
-          f"{int(np.sum(stats['z'] == 0))} discs without a beam, "
-          f"{int(np.sum(stats['z'] == 1))} with one")
+    rows = ", ".join(f"{k} {v[0]:.2f} ({v[1]})" for k, v in stats["z_boundary"].items())
+    print(f"{len(x)} discs, {len(pairs)} beams, front at x = {front:g} m, {thick:.1f} m thick, "
+          f"water {a.water:g} m -> {a.output}, {a.material}, {a.params}")
+    print(f"card: ks = {card.ks:.4g} J, kb = {card.kb:.4g} J, break stress {card.break_threshold:.4g},"
+          f" dt = {card.dt:.3g} s (crit {card.dt_crit:.3g}), creep nu0 = {card.nu0:.3g} /s, "
+          f"every {card.check_every}, A_eff = {card.A_effective:.3g}")
+    print(f"beams per disc: interior {stats['z_interior']:.2f}, {rows}")
 
 
 if __name__ == "__main__":
