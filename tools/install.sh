@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ICEDEM: install everything into ./.venv (LAMMPS wheel with MPICH, the ICEDEM
-# plugin and Python tools), then run the main example (glacier calving) on 2 MPI ranks.
+# plugin and Python tools), then run the main example (a fed, calving glacier) on 2 MPI ranks.
 #   tools/install.sh              install + main example
 #   tools/install.sh --no-example install only
 set -euo pipefail
@@ -16,11 +16,11 @@ fi
 echo "ICEDEM installed: $(.venv/bin/icedem plugin)"
 
 if [ "${1:-}" != "--no-example" ]; then
-  # main example: calving glacier front (examples/glacier/README.md)
+  # main job: a fed, melting, calving glacier (examples/glacier/README.md;
+  # the deck runs make_glacier.py itself; about 8 min on 2 busy cores)
   cd examples/glacier
-  "$ROOT/.venv/bin/python" make_glacier.py
   "$ROOT/.venv/bin/mpirun" -np 2 "$ROOT/.venv/bin/lmp" -in in.glacier -log log.local
   "$ROOT/.venv/bin/python" analyze.py
-  echo "Main example done: examples/glacier/log.local and output/glacier_*.png" \
-       "(reference log: examples/glacier/log.14Dec26.glacier.g++.2)"
+  echo "Main example done: examples/glacier/log.local and output/glacier_results.txt" \
+       "(reference log: examples/glacier/log.17Dec26.glacier.g++.2)"
 fi

@@ -46,12 +46,15 @@ def read_profile(path):
     return p[np.argsort(p[:, 0])]
 
 
-def build(surface, bed, a, jitter, seed, length=None):
+def build(surface, bed, a, jitter, seed, length=None, flat_walls=True):
     """Centres, radii, the straight bed (y0, slope), the front x and the profiles.
 
     surface, bed: (K, 2) tables.  The front is the last x of the surface;
     length (optional) keeps only the last `length` m before the front (the
-    profiles are shifted so that the back wall is at x = 0).
+    profiles are shifted so that the back wall is at x = 0).  flat_walls=False
+    leaves the discs next to the bed and the back wall jittered, their radii
+    clipped by the walls (the first generator's defect: write_data refuses
+    the under-bonded bed row).
     """
     front = float(surface[-1, 0])
     back = float(surface[0, 0]) if length is None else front - float(length)
@@ -69,16 +72,18 @@ def build(surface, bed, a, jitter, seed, length=None):
     ytop = float(np.max(surface[:, 1]))
     h = a * S.SQRT3_2
     nx, ny = int(front / a) + 2, int((ytop - ylo) / h) + 2
-    x = S.triangular_sites(nx, ny, a, shift=(0.5, 0.5 * a / h))   # row 0 at a/2 above ylo
+    # row 0 at a/2 above ylo (the first generator: at h/2, closer to the bed than a/2)
+    x = S.triangular_sites(nx, ny, a, shift=(0.5, 0.5 * a / h if flat_walls else 0.5))
     x[:, 1] += ylo
     x = S.jitter_square(x, jitter * a, rng)
     d = bed_d(x)
     x = x[(d > 0.25 * a) & (x[:, 0] >= 0.25 * a)]
     # the bed row a/2 above the bed, the back column a/2 from the back wall
     d = bed_d(x)
-    low = d < 0.75 * a
-    x[low] += np.outer(0.5 * a - d[low], [-slope / nrm, 1.0 / nrm])
-    x[x[:, 0] < 0.75 * a, 0] = 0.5 * a
+    if flat_walls:
+        low = d < 0.75 * a
+        x[low] += np.outer(0.5 * a - d[low], [-slope / nrm, 1.0 / nrm])
+        x[x[:, 0] < 0.75 * a, 0] = 0.5 * a
     x = x[S.cut_glacier(x, surface, lambda u: y0 + slope * u, front=front)]
     r = S.radii_grow(x, rng, wall=np.minimum(x[:, 0], bed_d(x)))
     if np.any(r < 0.2 * a):
@@ -87,12 +92,13 @@ def build(surface, bed, a, jitter, seed, length=None):
 
 
 def boundary_groups(x, a, surface, bed_line, front):
-    """Bed, surface, front and back rows (3/4 of a row spacing; the front 3/4 a, the back 5/4 a)."""
+    """Bed and surface rows (3/4 of a row spacing), front and back columns (5/4 a: a
+    vertical edge of a triangular lattice is a zig-zag of discs with 3 and 5 beams)."""
     h = a * S.SQRT3_2
     y0, slope = bed_line
     g = S.profile_groups(x, 0.75 * h, surface=surface, bed=lambda u: y0 + slope * u)
-    g["front"] = x[:, 0] > front - 0.75 * a
-    g["back"] = x[:, 0] < 1.25 * a      # the zig-zag column: discs at a/2 (even rows) and a (odd)
+    g["front"] = x[:, 0] > front - 1.25 * a
+    g["back"] = x[:, 0] < 1.25 * a       # the zig-zag columns: both of their discs
     return g
 
 

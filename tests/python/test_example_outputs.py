@@ -1,7 +1,7 @@
 """The main example leaves the checkout clean (issue 13).
 
-tools/install.sh runs examples/glacier (make_glacier.py, in.glacier on 2 ranks,
-analyze.py); every file these write must be ignored by git and none may be a
+tools/install.sh runs examples/glacier (in.glacier on 2 ranks, which runs
+make_glacier.py, then analyze.py); every file these write must be ignored by git and none may be a
 tracked file, so that `git status` shows nothing afterwards.  The paths come
 from the scripts themselves (analyze.output_paths, the deck's dump and data
 names, install.sh's -log), not from a copy in this test.  The deck also runs
@@ -34,8 +34,10 @@ def example_outputs():
     spec.loader.exec_module(analyze)
     out = list(analyze.output_paths())
     deck = (EX / "in.glacier").read_text()
-    out += re.findall(r"^dump\s+\S+\s+\S+\s+\S+\s+\S+\s+(\S+)", deck, re.M)
-    out += re.findall(r"^variable\s+(?:data|params)\s+index\s+(\S+)", deck, re.M)
+    out += [f for f in re.findall(r"^dump\s+\S+\s+\S+\s+\S+\s+\S+\s+(\S+)", deck, re.M)
+            if "$" not in f]
+    out += re.findall(r"^variable\s+(?:data|params|material|dumpfile|restart_file)\s+index\s+(\S+)",
+                      deck, re.M)
     install = (ROOT / "tools" / "install.sh").read_text()
     out += re.findall(r"-log\s+(\S+)", install)
     out += ["log.lammps", "log.cite"]
@@ -45,9 +47,8 @@ def example_outputs():
 def test_outputs_found():
     out = example_outputs()
     names = {Path(p).name for p in out}
-    assert {"glacier_snapshots.png", "glacier_calving.gif", "glacier_results.txt",
-            "dump.glacier", "breaks.glacier", "glacier.data", "glacier.params",
-            "log.local"} <= names, names
+    assert {"glacier_results.txt", "glacier_events.txt", "dump.glacier", "glacier.data",
+            "glacier.params", "glacier.material", "glacier.restart", "log.local"} <= names, names
 
 
 def test_outputs_are_ignored_and_untracked():
@@ -69,17 +70,18 @@ def test_outputs_are_ignored_and_untracked():
 
 def test_deck_makes_missing_data(tmp_path):
     """`lmp -in in.glacier` without glacier.data runs make_glacier.py first (here the
-    full-size lattice, 3 s, and no steps)."""
-    for f in ("in.glacier", "make_glacier.py"):
+    full-size lattice, 2 s, and no steps)."""
+    for f in ("in.glacier", "make_glacier.py", "surface.txt", "bed.txt"):
         shutil.copy(EX / f, tmp_path)
     cmd = [lmp_command(), "-in", "in.glacier", "-nocite", "-var", "settle", "0", "-var",
            "steps", "0", "-var", "python", sys.executable]
     p = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)
     out = p.stdout + p.stderr
     assert p.returncode == 0 and lammps_error(out) is None, out[-3000:]
-    assert "glacier.data or glacier.params missing: running" in out
-    assert (tmp_path / "glacier.data").is_file() and (tmp_path / "glacier.params").is_file()
-    assert "13086 atoms" in out
+    assert "glacier.data, glacier.params or glacier.material missing: running" in out
+    for f in ("glacier.data", "glacier.params", "glacier.material"):
+        assert (tmp_path / f).is_file(), f
+    assert "1684 atoms" in out
 
 
 def test_deck_stops_clearly_without_generator(tmp_path):

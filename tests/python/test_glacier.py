@@ -1,61 +1,117 @@
-"""A reduced glacier scene (examples/glacier/in.glacier) on 2 MPI ranks.
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The main job (examples/glacier/in.glacier) at CI size, on 2 MPI ranks.
 
-A 100 m long, 120 m thick front (~2100 discs, 40 m deep notch) with the same physics as the
-main example: gravity, buoyancy, bed friction, creep, brittle breaking.  It
-must calve at least one iceberg (a fragment of >= 5 discs that is not the
-glacier body) within 1.2 s of ice time, lose no disc, and keep the beam
-bookkeeping exact.
+1. A 120 m long glacier (the default profile's last 120 m, ~670 discs) with
+   the main job's physics (card of real ice, feed, melt at the water line,
+   faster here: 0.5 per segment within 10 m of the front; creep, buoyancy,
+   bed friction) calves at least twice within 6 s of phase 2: at least two 1 s windows in which discs leave the body
+   (icedem.fragments.calving_events through analyze.py), one of them with
+   >= 10 discs; no disc is lost; the subaerial front retreats.
+2. A restart written in the middle of a calving run (an 80 m glacier with
+   60 m above the water and creep at 1000x, whose front fails at once;
+   write_restart after phase-2 segment 4, read_restart, the same remaining
+   segments) continues identically: every thermo line after the restart at
+   %.17g is the same, while beams keep breaking.  Without the melt: with delete_atoms in the
+   loop the continuation differs (xfail test below: a beam-state difference
+   after delete_atoms ... bond yes, reported to the lead).
 """
 
+import importlib.util
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
-from icedem.fragments import sizes_from_labels
-from icedem.io import iter_dump, read_break_events
-from icedem_testlib import lammps_error, run_deck, thermo
+from icedem.io import iter_dump
+from icedem.runtime import run_deck
+from icedem_testlib import lammps_error
 
 ROOT = Path(__file__).resolve().parents[2]
 EX = ROOT / "examples" / "glacier"
 
 
-def test_reduced_glacier_calves_on_two_ranks(tmp_path):
-    subprocess.run([sys.executable, str(EX / "make_glacier.py"), "--length", "100",
-                    "--sea-extent", "100", "-o", "tiny.data", "--params", "tiny.params"],
-                   cwd=tmp_path, check=True, capture_output=True)
+def _analyze():
+    spec = importlib.util.spec_from_file_location("glacier_analyze", EX / "analyze.py")
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+def _scene(tmp_path, *gen):
+    subprocess.run([sys.executable, str(EX / "make_glacier.py"), *gen], cwd=tmp_path,
+                   check=True, capture_output=True)
     shutil.copy(EX / "in.glacier", tmp_path)
-    res = run_deck(tmp_path / "in.glacier", tmp_path, nprocs=2, check=False, timeout=900,
-                   variables={"data": "tiny.data", "params": "tiny.params", "settle": 3000,
-                              "steps": 6000, "every": 1000})
+
+
+def _run(tmp_path, variables, log):
+    res = run_deck(tmp_path / "in.glacier", tmp_path, nprocs=2, check=False, timeout=600,
+                   variables=variables, log=log)
     out = res.output
     assert res.returncode == 0 and lammps_error(out) is None, out[-3000:]
     assert "Lost atoms" not in out
+    return (tmp_path / log).read_text()
 
-    cols, rows = thermo(out)[-1]
-    assert np.all(np.isfinite(rows))
-    broken = rows[:, cols.index("c_beams[1]")]
-    assert broken[-1] > 20                       # the front cracked
 
+def test_ci_glacier_calves_at_least_twice(tmp_path):
+    _scene(tmp_path, "--length", "120", "--sea-extent", "100")
+    _run(tmp_path, {"settle": 2000, "steps": 22000, "fmelt": 0.5, "dmelt": 10.0}, "log.ci")
+    an = _analyze()
+    r = an.main(["--window", "1.0", "--dump", str(tmp_path / "dump.glacier"), "--params",
+                 str(tmp_path / "glacier.params"), "--prefix", str(tmp_path / "out" / "g")])
+    sizes, times, front = r["events"], r["times"], r["front"]
+    assert len(sizes) >= 2, (times, sizes)               # calves at least twice
+    assert np.max(sizes) >= 10, sizes                    # one of them a block, not debris
+    assert front[-1, 1] < front[0, 1] - 5.0, front[[0, -1]]   # the front retreated
     frames = list(iter_dump(tmp_path / "dump.glacier"))
-    first, last = frames[0], frames[-1]
-    assert last.n_atoms == first.n_atoms         # no disc lost
-    n0 = sizes_from_labels(first["c_frag"].astype(int))
-    s = sizes_from_labels(last["c_frag"].astype(int))
-    bergs0 = int(np.sum(n0[1:] >= 5))
-    bergs = int(np.sum(s[1:] >= 5))
-    assert bergs >= bergs0 + 1, (s[:10], n0[:5])  # at least one new iceberg
-    assert s[1:].sum() - n0[1:].sum() >= 20       # and it is ice from the front
-    # calved ice lies in front of the glacier body's back part
-    lab = last["c_frag"].astype(int)
-    body = np.bincount(lab[lab > 0]).argmax()
-    xb = last["x"][(lab != body)]
-    assert np.median(xb) > 50.0
+    assert frames[-1].n_atoms < frames[0].n_atoms        # the melt took discs
+    assert frames[-1].n_atoms > 0.9 * frames[0].n_atoms  # ... a few, not the glacier
 
-    # brittle breaks are recorded as events (creep breaks are counted, not
-    # listed): at least one, no more than all breaks, mostly in the front half
-    ev = read_break_events(tmp_path / "breaks.glacier")
-    assert 0 < len(ev) <= broken[-1]
-    assert np.median(ev["x"]) > 50.0 and np.mean(ev["x"] > 40.0) > 0.9
+
+def _thermo_lines(text):
+    """{step: last thermo line of that step} of a log (the phase-2 columns)."""
+    out = {}
+    for line in text.splitlines():
+        w = line.split()
+        if len(w) == 11 and w[0].isdigit():
+            out[int(w[0])] = line.strip()
+    return out
+
+
+def _restart_pair(tmp_path, extra, gen=("--acceleration", "1000", "--water", "60"), k=4):
+    # default: 60 m above the water (the main job: 20 m) and creep at 1000x: the front
+    # fails at once
+    _scene(tmp_path, "--length", "80", "--sea-extent", "80", *gen)
+    base = {"settle": 1000, "seg": 500, "thermo": 100, "steps": 4000, "bal": 0, **extra}
+    a = _run(tmp_path, {**base, "write_at": k, "restart_file": "mid.restart"}, "log.A")
+    step0 = 1000
+    b = _run(tmp_path, {**base, "restart": "mid.restart", "start_seg": k + 1, "step0": step0,
+                        "dumpfile": "dump.B"}, "log.B")
+    ta, tb = _thermo_lines(a), _thermo_lines(b)
+    restart_step = step0 + k * 500
+    after = sorted(s for s in tb if s >= restart_step)
+    return ta, tb, after, restart_step
+
+
+def test_restart_mid_calving_continues_identically(tmp_path):
+    ta, tb, after, s0 = _restart_pair(tmp_path, {"fmelt": 0.0})
+    assert after and after[0] == s0 and after[-1] == 5000, after
+    same = [s for s in after if ta.get(s) == tb[s]]
+    assert same == after, (len(same), len(after),
+                           next((ta.get(s), tb[s]) for s in after if ta.get(s) != tb[s]))
+    # it is a calving run: beams keep breaking after the restart
+    broken = [float(ta[s].split()[4]) for s in after]
+    assert broken[0] >= 20 and broken[-1] >= broken[0] + 20, broken
+
+
+@pytest.mark.xfail(strict=True, reason="with the melt (delete_atoms ... bond yes between "
+                   "segments) the run continued from the restart differs from the continuous "
+                   "one from the first step on (bond energy at setup differs)")
+def test_restart_with_melt_continues_identically(tmp_path):
+    # the main job's glacier (20 m above the water, creep 100x, melt 0.3 per segment)
+    ta, tb, after, s0 = _restart_pair(tmp_path, {}, gen=(), k=2)
+    n_atoms = [int(ta[s].split()[10]) for s in sorted(ta) if s >= 1000]
+    assert n_atoms[-1] < n_atoms[0]            # discs melted before and after the restart
+    assert all(ta.get(s) == tb[s] for s in after)

@@ -17,8 +17,7 @@ STUDIES = sorted(p for p in (ROOT / "studies").iterdir() if p.is_dir()) if (ROOT
 DATED_LOG = re.compile(r"^log\.\d{1,2}[A-Z][a-z]{2}\d{2}\..+")
 # scenes whose study material has not been moved out yet (README still a lab notebook,
 # or no dated LAMMPS log of the deck): the layout test fails there, strictly
-PENDING = {"glacier": "README 13 KB with the reference figures",
-           "slope": "README 7.9 KB, slope scan not yet in studies/",
+PENDING = {"slope": "README 7.9 KB, slope scan not yet in studies/",
            "moduli": "no dated LAMMPS log of in.moduli; calibration series in examples/"}
 
 

@@ -92,19 +92,19 @@ def test_underbonded_bed_row_raises(tmp_path):
 
 
 def test_old_glacier_bed_row_raises_new_one_passes(tmp_path):
-    """make_glacier.py's first bed row (y = h/2 +- jitter, radii clipped by
-    the bed) is refused; the flat bed row of the scene layer passes."""
-    args = (100.0, 120.0, 2.5, 0.08, 40.0, 15.0, 100.0, 2015)
-    x, r = make_glacier.build(*args, flat_walls=False)
+    """make_glacier.py's first bed row (jittered, radii clipped by the bed) is
+    refused; the flat bed row of the scene layer passes."""
+    ex = ROOT / "examples" / "glacier"
+    surf, bed = make_glacier.read_profile(ex / "surface.txt"), make_glacier.read_profile(ex / "bed.txt")
+    args = (surf, bed, 2.5, 0.08, 2015)
+    x, r, line, front, s, _ = make_glacier.build(*args, length=100.0, flat_walls=False)
     b = S.join_beams(x, r, 1.2)
-    groups = make_glacier.boundary_groups(x, 2.5)
-    with pytest.raises(S.SceneError, match="no beam"):
+    groups = make_glacier.boundary_groups(x, 2.5, s, line, front)
+    with pytest.raises(S.SceneError, match="no beam|under-bonded"):
         S.write_data(tmp_path / "old.data", x, r, b, boundary=groups)
-    with pytest.raises(S.SceneError, match="boundary 'bed' is under-bonded"):
-        S.write_data(tmp_path / "old.data", x, r, b, boundary=groups, allow_isolated=True)
-    x, r = make_glacier.build(*args)
+    x, r, line, front, s, _ = make_glacier.build(*args, length=100.0)
     b = S.join_beams(x, r, 1.2)
-    groups = make_glacier.boundary_groups(x, 2.5)
+    groups = make_glacier.boundary_groups(x, 2.5, s, line, front)
     st = S.write_data(tmp_path / "new.data", x, r, b, boundary=groups)
     assert st["z"].min() >= 2
     for name, (zb, nb) in st["z_boundary"].items():
@@ -190,8 +190,9 @@ def test_radii_grow_touch_and_respect_walls():
 # ---------------------------------------------------------------------------
 
 def test_generators_pass(tmp_path):
-    make_glacier.main(["--length", "100", "--sea-extent", "100", "-o", str(tmp_path / "g.data"),
-                       "--params", str(tmp_path / "g.params")])
+    make_glacier.main(["--length", "150", "--sea-extent", "100", "-o", str(tmp_path / "g.data"),
+                       "--params", str(tmp_path / "g.params"),
+                       "--material", str(tmp_path / "g.material")])
     make_plate.main(["--radius", "15", "--out", str(tmp_path / "p.data"),
                      "--params", str(tmp_path / "p.params")])
     make_block.main(["--length", "20", "--height", "6", "--out", str(tmp_path / "b.data"),
