@@ -167,9 +167,15 @@ void FixIcedemBeamHistory::swap_slots(int i, int m, int k)
   set_slot_tag(i, k, t);
 }
 
-// the stored slots of atom i as one message: count k, k references, k IDs
-int FixIcedemBeamHistory::pack_row(int i, double *buf) const
+// the stored slots of atom i as one message: count k, k references, k IDs.
+// The slots are aligned with the atom's bonds first: a command run since
+// the last neighbour build (delete_atoms ... bond yes moves an atom's last
+// bond into the place of a removed one) may have moved a bond beyond the
+// first num_bond slots, and only those travel.
+int FixIcedemBeamHistory::pack_row(int i, double *buf)
 {
+  ensure_slots(atom->num_bond[i]);
+  align_slots(i);
   const int k = stored(i);
   buf[0] = k;
   if (k == 0) return 1;
@@ -687,6 +693,11 @@ void FixIcedemBeamHistory::post_run()
 
 void FixIcedemBeamHistory::setup_pre_exchange()
 {
+  // commands between runs (delete_atoms, delete_bonds, create_bonds) edit the
+  // atoms' bonds without this fix: align the slots before atoms migrate or
+  // removed beams are compacted (both keep only the first num_bond slots)
+  ensure_slots_for_bonds();
+  for (int i = 0; i < atom->nlocal; i++) align_slots(i);
   nbroken_pending = 1;    // a restart file may hold beams broken before it was written
   pre_exchange();
 }
@@ -826,6 +837,8 @@ void FixIcedemBeamHistory::write_data_section_size(int /*mth*/, int &nx, int &ny
 void FixIcedemBeamHistory::write_data_section_pack(int /*mth*/, double **buf)
 {
   const tagint *tag = atom->tag;
+  ensure_slots_for_bonds();
+  for (int i = 0; i < atom->nlocal; i++) align_slots(i);    // (see pack_row)
   double **quat = atom->quat;
   int n = 0;
   for (int i = 0; i < atom->nlocal; i++)

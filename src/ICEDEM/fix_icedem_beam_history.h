@@ -197,7 +197,7 @@ class FixIcedemBeamHistory : public Fix {
   void clear_slot(int i, int m);
   void move_slot(int i, int from, int to);
   void swap_slots(int i, int m, int k);
-  int pack_row(int i, double *buf) const;
+  int pack_row(int i, double *buf);
   int unpack_row(int i, const double *buf);
   void ensure_slots(int n);
   void ensure_slots_for_bonds();

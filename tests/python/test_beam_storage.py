@@ -124,3 +124,4 @@ def test_restart_of_the_earlier_layout_is_refused(tmp_path):
     assert rc != 0
     err = lammps_error(out)
     assert err and "ICEDEM 0.3" in err and "data file" in err, out[-2000:]
+

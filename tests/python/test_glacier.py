@@ -11,9 +11,11 @@
    60 m above the water and creep at 1000x, whose front fails at once;
    write_restart after phase-2 segment 4, read_restart, the same remaining
    segments) continues identically: every thermo line after the restart at
-   %.17g is the same, while beams keep breaking.  Without the melt: with delete_atoms in the
-   loop the continuation differs (xfail test below: a beam-state difference
-   after delete_atoms ... bond yes, reported to the lead).
+   %.17g is the same, while beams keep breaking; also with the melt
+   (delete_atoms ... bond yes between segments moves an atom's last bond into
+   the place of a removed one: the beam history realigns its slots before
+   atoms migrate or a restart file is written, else a beam moved past the
+   atom's bond count lost its reference).
 """
 
 import importlib.util
@@ -106,12 +108,10 @@ def test_restart_mid_calving_continues_identically(tmp_path):
     assert broken[0] >= 20 and broken[-1] >= broken[0] + 20, broken
 
 
-@pytest.mark.xfail(strict=True, reason="with the melt (delete_atoms ... bond yes between "
-                   "segments) the run continued from the restart differs from the continuous "
-                   "one from the first step on (bond energy at setup differs)")
 def test_restart_with_melt_continues_identically(tmp_path):
     # the main job's glacier (20 m above the water, creep 100x, melt 0.3 per segment)
     ta, tb, after, s0 = _restart_pair(tmp_path, {}, gen=(), k=2)
     n_atoms = [int(ta[s].split()[10]) for s in sorted(ta) if s >= 1000]
     assert n_atoms[-1] < n_atoms[0]            # discs melted before and after the restart
+    assert len(after) >= 30
     assert all(ta.get(s) == tb[s] for s in after)
