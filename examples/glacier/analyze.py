@@ -5,17 +5,20 @@
 Reads dump.glacier (id type x y z radius vx vy c_frag c_nb).  The glacier
 body is the largest fragment of a frame (compute icedem/fragments); a disc
 calves at the first frame in which it has left the body
-(icedem.fragments.calving_events, first_only).  A calving event is all the
-discs that leave the body within one time window of --window s (the frames
-are grouped into consecutive windows from the start of phase 2); its size is
-their number.  Events of one disc are debris; --big sets the size from which
-an event counts as an iceberg-sized event.  The front position x_front(t)
-is the largest x of a body disc more than --above m (10) above the water
-line: the subaerial cliff (below the water line the creep rule re-bonds
+(icedem.calving.detachments, first_only).  A calving event is all the
+discs that leave the body within one time window of --window s
+(icedem.calving.group_events, grouping "bins": consecutive windows from the
+start of phase 2); its size is their number.  --big sets the size from
+which an event counts as an iceberg-sized event.  The front position
+x_front(t) is icedem.calving.front_position with the water level: the
+median, over bands of the body above the water line, of the band's largest
+x + r (the subaerial cliff; below the water line the creep rule re-bonds
 calved debris to the foot of the front, which the body then includes).
 The size distribution is fitted with icedem.fragments.fit_power_law
 (discrete maximum likelihood, s_min chosen by the KS distance unless
---smin is given, bootstrap standard error).  Writes output/glacier_results.txt
+--smin is given, bootstrap standard error).  The same analysis with all
+figures: icedem calving dump.glacier --dt DT --window 1 --grouping bins
+--water 100 --out output/calving (it keeps melted discs out by atom ID).  Writes output/glacier_results.txt
 (the numbers README.md quotes) and output/glacier_events.txt (one event a line).
 
     python analyze.py [--dump dump.glacier] [--dt DT] [--window 1.0] [--big 10]
@@ -29,7 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from icedem.fragments import calving_events, fit_power_law
+from icedem.calving import detachments, front_series, group_events
+from icedem.fragments import fit_power_law
 from icedem.io import DumpFrame, iter_dump
 
 OUTPUTS = ("_results.txt", "_events.txt")
@@ -49,36 +53,6 @@ def params_value(path, name):
     except OSError:
         return None
     return float(m.group(1)) if m else None
-
-
-def group_events(ev, dt, t0, window):
-    """Calving events: the discs that leave the body within one window.
-
-    ev: the structured array of calving_events; returns (t_start, size, pieces)
-    per non-empty window, t in s from t0."""
-    if len(ev) == 0:
-        return np.zeros(0), np.zeros(0, int), np.zeros(0, int)
-    t = ev["step"] * dt - t0
-    k = np.floor(t / window).astype(int)
-    keys, inv = np.unique(k, return_inverse=True)
-    size = np.bincount(inv, weights=ev["size"]).astype(int)
-    pieces = np.bincount(inv)
-    return keys * window, size, pieces
-
-
-def front_series(frames, level):
-    """(step, x_front): the largest x of a body disc higher than `level`."""
-    out = []
-    for fr in frames:
-        lab = fr["c_frag"].astype(np.int64)
-        pos = lab[lab > 0]
-        if len(pos) == 0:
-            out.append((fr.step, np.nan))
-            continue
-        body = lab == np.bincount(pos).argmax()
-        up = body & (fr["y"] > level)
-        out.append((fr.step, float(fr["x"][up].max()) if up.any() else np.nan))
-    return np.array(out)
 
 
 def surviving(frames):
@@ -102,8 +76,6 @@ def main(argv=None):
     ap.add_argument("--params", default="glacier.params")
     ap.add_argument("--dt", type=float, default=None, help="time step (default: glacier.params)")
     ap.add_argument("--water", type=float, default=None, help="water level (default: glacier.params)")
-    ap.add_argument("--above", type=float, default=10.0,
-                    help="x_front: largest x of the body ABOVE m above the water level")
     ap.add_argument("--window", type=float, default=1.0, help="event window (s)")
     ap.add_argument("--big", type=int, default=10, help="smallest size of a large event (discs)")
     ap.add_argument("--smin", type=float, default=None, help="s_min of the fit (default: KS)")
@@ -119,11 +91,13 @@ def main(argv=None):
     if len(frames) < 2:
         sys.exit(f"analyze.py: fewer than two frames in {a.dump}")
     n_melted = frames[0].n_atoms - frames[-1].n_atoms
-    front = front_series(frames, water + a.above)      # all discs of each frame
+    fs = front_series(frames, dt, water=water)         # all discs of each frame
+    front = np.column_stack([fs["step"], fs["front"]])
     frames = surviving(frames)
     t0 = frames[0].step * dt
-    ev = calving_events(frames, first_only=True)
-    ts, size, pieces = group_events(ev, dt, t0, a.window)
+    ev = detachments(frames, dt)
+    events = group_events(ev, a.window, grouping="bins")
+    ts, size, pieces = events["time"], events["size"], events["n_pieces"]
     big = size >= a.big
     wait = np.diff(ts)
     wait_big = np.diff(ts[big])
@@ -143,7 +117,7 @@ def main(argv=None):
     lines = [
         f"frames {len(frames)}, phase-2 time {(frames[-1].step - frames[0].step) * dt:.2f} s, "
         f"dt {dt:.4g} s, water level {water:g} m",
-        f"front (largest x of the body {a.above:g} m above the water line): {x0:.1f} m at the start, "
+        f"front (x_front of the body above the water line): {x0:.1f} m at the start, "
         f"{front[-1, 1]:.1f} m at the end, min {np.nanmin(front[:, 1]):.1f}, "
         f"max {np.nanmax(front[:, 1]):.1f}",
         f"calved discs {int(ev['size'].sum()) if len(ev) else 0} in {len(ev)} pieces; "

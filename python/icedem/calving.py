@@ -251,11 +251,15 @@ def detachments(frames: Sequence[DumpFrame], dt: float, column: str = "c_frag",
 
 
 def group_events(pieces: np.ndarray, window: float, min_size: float = 1,
-                 min_piece: float = 1) -> np.ndarray:
+                 min_piece: float = 1, grouping: str = "chain") -> np.ndarray:
     """Group the pieces into calving events by a time window.
 
-    Single linkage in time: the pieces, sorted by time, start a new event
-    where the gap to the previous piece exceeds ``window``.
+    ``grouping="chain"`` (default): single linkage in time: the pieces,
+    sorted by time, start a new event where the gap to the previous piece
+    exceeds ``window``.  ``grouping="bins"``: consecutive windows
+    [k w, (k + 1) w) of the pieces' time (from the first frame): the pieces
+    of one window form one event (a burst longer than a window is several
+    events).
 
     Parameters
     ----------
@@ -269,6 +273,8 @@ def group_events(pieces: np.ndarray, window: float, min_size: float = 1,
         Events of fewer discs are dropped (after grouping).
     min_piece : float, optional
         Pieces of fewer discs are debris, left out before grouping.
+    grouping : {"chain", "bins"}, optional
+        How pieces join an event (above).
 
     Returns
     -------
@@ -281,13 +287,22 @@ def group_events(pieces: np.ndarray, window: float, min_size: float = 1,
     """
     if window < 0:
         raise ValueError(f"group_events: window must be >= 0 (got {window:g})")
+    if grouping not in ("chain", "bins"):
+        raise ValueError(f"group_events: grouping must be 'chain' or 'bins' (got {grouping!r})")
+    if grouping == "bins" and not window > 0:
+        raise ValueError("group_events: grouping 'bins' needs a window > 0")
     p = pieces[pieces["size"] >= min_piece]
     p = p[np.argsort(p["time"], kind="stable")]
     if len(p) == 0:
         return np.zeros(0, EVENT_DTYPE)
-    # a gap longer than the window starts an event (1e-9 relative slack:
-    # times are steps * dt, a gap of exactly the window joins)
-    start = np.concatenate([[True], np.diff(p["time"]) > window * (1 + 1e-9)])
+    if grouping == "bins":
+        # the window of each piece (1e-9 relative slack: times are steps * dt)
+        k = np.floor(p["time"] / window * (1 + 1e-12) + 1e-9).astype(np.int64)
+        start = np.concatenate([[True], np.diff(k) > 0])
+    else:
+        # a gap longer than the window starts an event (1e-9 relative slack:
+        # times are steps * dt, a gap of exactly the window joins)
+        start = np.concatenate([[True], np.diff(p["time"]) > window * (1 + 1e-9)])
     gid = np.cumsum(start) - 1
     n = gid[-1] + 1
     out = np.zeros(n, EVENT_DTYPE)
@@ -768,7 +783,7 @@ def analyze_calving(frames: Sequence[DumpFrame], dt: float, window: float,
                     s_min: float | None = None, n_boot: int = 1000, seed: int = 0,
                     level: float = 0.9, min_tail: int = 10, min_events: int = 10,
                     column: str = "c_frag", radius: str = "radius",
-                    breaks: np.ndarray | None = None) -> CalvingResult:
+                    breaks: np.ndarray | None = None, grouping: str = "chain") -> CalvingResult:
     """Front position, calving events, size and waiting-time fits of a run.
 
     Parameters
@@ -809,6 +824,9 @@ def analyze_calving(frames: Sequence[DumpFrame], dt: float, window: float,
         Radius column.
     breaks : numpy.ndarray, optional
         Break events (``io.read_break_events``), counted in ``numbers``.
+    grouping : {"chain", "bins"}, optional
+        Event grouping of ``group_events``; the waiting-time fit is shifted
+        by the window for "chain" (no two events closer), by 0 for "bins".
 
     Returns
     -------
@@ -824,7 +842,7 @@ def analyze_calving(frames: Sequence[DumpFrame], dt: float, window: float,
     notes = []
     front = front_series(frames, dt, column, water, band, radius)
     pieces = detachments(frames, dt, column, radius)
-    events = group_events(pieces, window, min_size, min_piece)
+    events = group_events(pieces, window, min_size, min_piece, grouping)
     waits = waiting_times(events)
     steps = np.array([fr.step for fr in frames])
     if len(events):
@@ -838,7 +856,7 @@ def analyze_calving(frames: Sequence[DumpFrame], dt: float, window: float,
     if len(steps) > 1 and window < dump_dt:
         notes.append(f"window {window:g} s is shorter than the dump interval {dump_dt:g} s: "
                      "pieces of different frames are always different events")
-    settings = dict(dt=dt, window=window, min_size=min_size, min_piece=min_piece, water=water,
+    settings = dict(dt=dt, window=window, grouping=grouping, min_size=min_size, min_piece=min_piece, water=water,
                     band=band, size_by=size_by, s_min=s_min, n_boot=n_boot, seed=seed,
                     level=level, min_tail=min_tail, min_events=min_events, column=column)
     sizes = events["area"] if size_by == "area" else events["size"]
@@ -853,7 +871,8 @@ def analyze_calving(frames: Sequence[DumpFrame], dt: float, window: float,
     else:
         notes.append(f"no size fit: {len(events)} events (fewer than {max(min_events, 3)})")
     if len(waits) >= 2:
-        wait_fit = fit_waiting_times(waits, shift=window, n_boot=n_boot, seed=seed,
+        wait_fit = fit_waiting_times(waits, shift=window if grouping == "chain" else 0.0,
+                                     n_boot=n_boot, seed=seed,
                                      level=level)
     else:
         notes.append(f"no waiting-time fit: {len(waits)} waiting times")

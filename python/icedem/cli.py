@@ -240,7 +240,7 @@ def _cmd_calving(args):
                           min_piece=args.min_piece, water=args.water, band=args.band,
                           size_by=args.size, s_min=args.s_min, n_boot=args.bootstrap,
                           seed=args.seed, min_tail=args.min_tail, column=args.column,
-                          radius=args.radius, breaks=breaks)
+                          radius=args.radius, breaks=breaks, grouping=args.grouping)
     files = write_report(res, frames, args.out, snapshot_frames=args.frames,
                          animation=not args.no_animation,
                          box=tuple(args.box) if args.box else None, every=args.every,
@@ -442,6 +442,9 @@ def build_parser():
     sp.add_argument("--dt", type=float, required=True, help="time step of the run (s)")
     sp.add_argument("--window", type=float, required=True,
                     help="pieces leaving within this many seconds of each other form one event")
+    sp.add_argument("--grouping", default="chain", choices=("chain", "bins"),
+                    help="chain: a gap longer than the window starts an event (default); "
+                    "bins: the pieces of each consecutive window form one event")
     sp.add_argument("--out", required=True, help="output folder")
     sp.add_argument("--min-size", dest="min_size", type=float, default=1,
                     help="smallest event kept, in discs (default 1)")

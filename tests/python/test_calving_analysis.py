@@ -89,6 +89,24 @@ def test_event_detection_on_a_synthetic_series():
     np.testing.assert_allclose(calving.waiting_times(ev2), [7.0, 3.0])
 
 
+def test_window_grouping_bins():
+    """grouping='bins': consecutive windows from the first frame, pieces at
+    2, 3, 6, 9, 12 s (sizes 5, 3, 1, 4, 6)."""
+    pieces = calving.detachments(_frames(_history()), DT)
+    # windows of 3 s: [0, 3) holds 2 s; [3, 6) holds 3 s; [6, 9): 6 s; [9, 12): 9 s; [12, 15): 12 s
+    ev = calving.group_events(pieces, 3.0, grouping="bins")
+    assert ev["time"].tolist() == [2.0, 3.0, 6.0, 9.0, 12.0]
+    # windows of 4 s: [0, 4) = 2 + 3 s, [4, 8) = 6 s, [8, 12) = 9 s, [12, 16) = 12 s
+    ev = calving.group_events(pieces, 4.0, grouping="bins")
+    assert ev["size"].tolist() == [8, 1, 4, 6] and ev["n_pieces"].tolist() == [2, 1, 1, 1]
+    # a chain of 4 s joins everything; bins do not
+    assert len(calving.group_events(pieces, 4.0)) == 1
+    # a window of 10 s: [0, 10) and [10, 20)
+    assert calving.group_events(pieces, 10.0, grouping="bins")["size"].tolist() == [13, 6]
+    with pytest.raises(ValueError, match="grouping"):
+        calving.group_events(pieces, 1.0, grouping="windows")
+
+
 def test_window_grouping_single_linkage():
     pieces = calving.detachments(_frames(_history()), DT)
     # a window shorter than the dump interval: every frame its own event
