@@ -31,7 +31,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from icedem_testlib import deck_header, run_lmp, thermo_lines
+import tempfile
+
+from icedem_testlib import deck_header, run_lmp, thermo_lines, write_data
 from lattice_gen import tri_lattice
 
 HERE = Path(__file__).resolve().parent
@@ -90,23 +92,11 @@ def make_system(kind, seed=SEED):
     phi = rng.uniform(-10.0, 10.0, n)    # degrees
     if kind == "pair":
         bonds = bonds[::3]
-    lines = ["ICEDEM regression system", "", f"{n} atoms", f"{len(bonds)} bonds",
-             "1 atom types", "1 bond types", "4 extra bond per atom",
-             "8 extra special per atom", "",
-             f"{float(box[0])!r} {float(box[1])!r} xlo xhi",
-             f"{float(box[2])!r} {float(box[3])!r} ylo yhi",
-             "-0.5 0.5 zlo zhi", "", "Atoms # bpm/sphere", ""]
-    for k in range(n):
-        lines.append(f"{k + 1} 1 1 {float(2 * radius[k])!r} 1.0 "
-                     f"{float(x[k, 0])!r} {float(x[k, 1])!r} 0.0")
-    lines += ["", "Velocities", ""]
-    for k in range(n):
-        lines.append(f"{k + 1} {float(vel[k, 0])!r} {float(vel[k, 1])!r} 0.0 0.0 0.0 "
-                     f"{float(vel[k, 2])!r}")
-    lines += ["", "Bonds", ""]
-    for b, (i, j) in enumerate(bonds):
-        lines.append(f"{b + 1} 1 {i} {j}")
-    data = "\n".join(lines) + "\n"
+    # the scene layer's writer (icedem.scene.write_data through the test helper)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "data.reg"
+        write_data(path, x, radius, bonds, box, vel=vel, extra_bonds=4, extra_special=8)
+        data = path.read_text()
     deform = "".join(
         f"set atom {k + 1} x {float(x[k, 0] + disp[k, 0])!r} y {float(x[k, 1] + disp[k, 1])!r}\n"
         f"set atom {k + 1} quat 0 0 1 {float(phi[k])!r}\n" for k in range(n))

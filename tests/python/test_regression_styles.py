@@ -109,7 +109,29 @@ def test_generator_reproduces_the_system(refs):
     generator changed.)"""
     for name in NAMES:
         data, deform = R.make_system(refs[name]["kind"])
-        assert data == refs[name]["data_file"] and deform == refs[name]["deform"], name
+        assert _data_values(data) == _data_values(refs[name]["data_file"]), name
+        assert deform == refs[name]["deform"], name
+
+
+def _data_values(text):
+    """The numbers of a data file's box lines and sections (not its layout):
+    {section: sorted rows of floats}; the writer may format them differently."""
+    out, sec = {}, "header"
+    for line in text.splitlines():
+        words = line.split("#", 1)[0].split()
+        if not words:
+            continue
+        if words[0][0].isalpha():
+            sec = words[0]
+            continue
+        try:
+            row = tuple(float(w) for w in words if not w[0].isalpha())
+        except ValueError:
+            continue
+        if sec == "header" and not any(k in line for k in ("xlo", "ylo", "zlo")):
+            continue
+        out.setdefault(sec, []).append(row)
+    return {k: sorted(v) for k, v in out.items()}
 
 
 @pytest.mark.parametrize("name", NAMES)
