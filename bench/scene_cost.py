@@ -1,0 +1,124 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Cost of the glacier scene's physics against the bare lattice (issue 15, item 4).
+
+Runs examples/glacier/in.glacier (its own data file, 2 ranks) in variants
+that switch one piece of the scene off at a time, interleaved over rounds,
+and reports phase 2's disc-steps per second per core and each piece's share:
+
+    full      the main job as it is
+    -dump     no per-atom dump (every segment)
+    -creep    no fix icedem/creep
+    -sea      no fix icedem/buoyancy (phase 2)
+    -melt     no melt (no group evaluation, no delete_atoms between segments)
+    -bed      the bed wall without friction
+    -feed     no pushed back block (fix move)
+    bare      beams, contacts and fix icedem/nve only (no gravity, no walls,
+              no buoyancy), i.e. the lattice benchmark on the same discs
+
+The variants are edits of the deck's text (commands commented out), so the
+deck itself stays the main example.  Phase 2 is the sum of the segments'
+loop times ("Loop time of"), its disc-steps the sum of atoms x steps.
+
+    .venv/bin/python bench/scene_cost.py [--rounds 3] [--steps 10000] [--np 2]
+"""
+
+import argparse
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+EX = ROOT / "examples" / "glacier"
+sys.path.insert(0, str(ROOT / "python"))
+from icedem.io import loop_times  # noqa: E402
+from icedem.runtime import run_deck  # noqa: E402
+
+
+def _off(text, pattern, continued=False):
+    """Comment out the lines matching pattern (and a '&' continuation)."""
+    out, skip = [], False
+    for line in text.splitlines():
+        if skip or re.match(pattern, line):
+            out.append("# " + line)
+            skip = continued and line.rstrip().endswith("&")
+        else:
+            out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def _at_phase2(text, line):
+    """Insert a command right after the deck's phase-2 label."""
+    return text.replace("label           phase2\n", f"label           phase2\n{line}\n", 1)
+
+
+def variants(deck):
+    # the same thermo output in every variant (without the fixes switched off)
+    deck = re.sub(r" f_(creep|sea)\[\d\]", "", deck)
+    dump = lambda t: _off(_off(t, r"^dump\s+discs"), r"^dump_modify\s+discs")  # noqa: E731
+    creep = lambda t: _off(t, r"^fix\s+creep", continued=True)  # noqa: E731
+    sea = lambda t: _at_phase2(t, "unfix sea")  # noqa: E731
+    melt = lambda t: _off(_off(_off(t, r"^group\s+(fb|mz)\s+(clear|variable)"),  # noqa: E731
+                               r"^delete_atoms"), r"^variable\s+(bb|xf|mzsel)")
+    # the bed wall without its friction (without a bed the ice would fall)
+    bed = lambda t: re.sub(r"(^fix\s+bed all icedem/wall .*) friction \S+ \S+", r"\1", t,  # noqa: E731
+                           flags=re.M)
+    nobed = lambda t: _off(t, r"^fix\s+bed all icedem/wall .*friction")  # noqa: E731
+    grav = lambda t: _at_phase2(t, "unfix grav")  # noqa: E731
+    feed = lambda t: _off(t, r"^fix\s+push")  # noqa: E731
+    v = {"full": deck, "-dump": dump(deck), "-creep": creep(deck), "-sea": sea(deck),
+         "-melt": melt(deck), "-bed": bed(deck), "-feed": feed(deck)}
+    # phase 2 without gravity, so without a bed: the settled ice relaxes elastically
+    v["bare"] = grav(feed(nobed(melt(sea(creep(dump(deck)))))))
+    return v
+
+
+def phase2(out, settle_steps):
+    runs = [t for t in loop_times(out)]
+    seg = runs[1:]                       # runs[0] is phase 1
+    sec = sum(t.seconds for t in seg)
+    ds = sum(t.atoms * t.steps for t in seg)
+    return sec, ds
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=10000, help="phase-2 steps (segments of 2000)")
+    ap.add_argument("--settle", type=int, default=1000)
+    ap.add_argument("--np", type=int, default=2)
+    a = ap.parse_args(argv)
+    py = str(ROOT / ".venv" / "bin" / "python")
+    with tempfile.TemporaryDirectory() as tmp:
+        wd = Path(tmp)
+        for f in ("make_glacier.py", "surface.txt", "bed.txt"):
+            shutil.copy(EX / f, wd)
+        subprocess.run([py, "make_glacier.py"], cwd=wd, check=True, capture_output=True)
+        decks = variants((EX / "in.glacier").read_text())
+        rates = {k: [] for k in decks}
+        for r in range(a.rounds):
+            for name, text in decks.items():
+                res = run_deck(text, wd, nprocs=a.np, name=f"in.{name.strip('-')}", log="none",
+                               variables={"settle": a.settle, "steps": a.steps, "python": py},
+                               timeout=1800)
+                sec, ds = phase2(res.output, a.settle)
+                rates[name].append(ds / (sec * a.np))
+                print(f"round {r + 1} {name:7s} {sec:7.2f} s  {ds / (sec * a.np):.4g} "
+                      "disc-steps/s/core", flush=True)
+    med = {k: float(np.median(v)) for k, v in rates.items()}
+    t = {k: 1.0 / v for k, v in med.items()}          # s per disc-step per core
+    print(f"\n| variant | disc-steps/s per core (median of {a.rounds}) | vs bare | "
+          "cost of the piece (share of the full scene's time per disc-step) |")
+    print("|---|---|---|---|")
+    for k in decks:
+        share = "" if k in ("full", "bare") else f"{(t['full'] - t[k]) / t['full']:+.1%}"
+        print(f"| {k} | {med[k]:.4g} | {med[k] / med['bare']:.3f} | {share} |")
+
+
+if __name__ == "__main__":
+    main()
