@@ -481,7 +481,7 @@ void FixIcedemBeamHistory::unpack_restart(int nlocal, int nth)
 
 int FixIcedemBeamHistory::size_restart(int i)
 {
-  return 2 + row(stored(i));
+  return 2 + row(atom->num_bond[i]);    // what pack_row writes (rows widened to the bonds)
 }
 
 int FixIcedemBeamHistory::maxsize_restart()

@@ -55,6 +55,7 @@ displace_atoms two move 0.01 0.002 0
 run 0
 {PRINT}create_bonds single/bond 1 1 3
 create_bonds single/bond 1 2 3
+write_restart tri0.restart
 run 0
 {PRINT}group three id 3
 displace_atoms three move 0.003 -0.004 0
@@ -79,6 +80,10 @@ run 0
 {PRINT}"""
     rc, out_rd = run_lmp(rd, tmp_path, name="in.rd")
     assert _ebonds(out_rs)[-1][0] == e3
+    # a restart file written right after create_bonds (rows not yet widened:
+    # the rows are widened as they are packed, the file's sizes follow)
+    rc, out_rs0 = run_lmp(rs.replace("tri.restart", "tri0.restart"), tmp_path, name="in.rs0")
+    assert _ebonds(out_rs0) == [(e2, 3)]
     assert _ebonds(out_rd)[-1][0] == pytest.approx(e3, rel=1e-12)
 
 
