@@ -78,9 +78,9 @@ def variants(deck):
     return v
 
 
-def phase2(out, settle_steps):
-    runs = [t for t in loop_times(out)]
-    seg = runs[1:]                       # runs[0] is phase 1
+def phase2(out):
+    """Seconds and disc-steps of phase 2: every run after the first (phase 1)."""
+    seg = loop_times(out)[1:]
     sec = sum(t.seconds for t in seg)
     ds = sum(t.atoms * t.steps for t in seg)
     return sec, ds
@@ -106,7 +106,7 @@ def main(argv=None):
                 res = run_deck(text, wd, nprocs=a.np, name=f"in.{name.strip('-')}", log="none",
                                variables={"settle": a.settle, "steps": a.steps, "python": py},
                                timeout=1800)
-                sec, ds = phase2(res.output, a.settle)
+                sec, ds = phase2(res.output)
                 rates[name].append(ds / (sec * a.np))
                 print(f"round {r + 1} {name:7s} {sec:7.2f} s  {ds / (sec * a.np):.4g} "
                       "disc-steps/s/core", flush=True)
