@@ -51,7 +51,7 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
 
   const std::string usage =
       "fix ID group icedem/wall ks KS gamma G [friction MU KT [GT]] "
-      "xplane|yplane LO HI | region ID [move VLO VHI]";
+      "xplane|yplane LO HI [move VLO VHI] | plane PX PY NX NY | region ID";
 
   // ---- coefficients
   int iarg = 3;
@@ -106,6 +106,24 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
     if (haslo && hashi && !(lo0 < hi0))
       error->all(FLERR, "fix icedem/wall: plane LO ({}) must be below HI ({})", lo0, hi0);
     iarg += 3;
+  } else if (strcmp(arg[iarg], "plane") == 0) {
+    // a fixed plane through (PX, PY) with normal (NX, NY) pointing to the
+    // discs' side: what 'region ID plane PX PY 0 NX NY 0 side in' gives,
+    // bit for bit, without the region's virtual calls per disc
+    wallstyle = PLANE;
+    if (iarg + 5 > narg) error->all(FLERR, "fix icedem/wall: plane needs PX PY NX NY");
+    for (int k = 0; k < 2; k++) {
+      ppoint[k] = utils::numeric(FLERR, arg[iarg + 1 + k], false, lmp);
+      pnormal[k] = utils::numeric(FLERR, arg[iarg + 3 + k], false, lmp);
+    }
+    // the same arithmetic as LAMMPS' region plane (its z terms are zero)
+    const double len = sqrt(pnormal[0] * pnormal[0] + pnormal[1] * pnormal[1] + 0.0 * 0.0);
+    if (!(len > 0.0) || !std::isfinite(len))
+      error->all(FLERR, "fix icedem/wall: plane normal ({}, {}) must be a finite nonzero vector",
+                 arg[iarg + 3], arg[iarg + 4]);
+    pnormal[0] /= len;
+    pnormal[1] /= len;
+    iarg += 5;
   } else if (strcmp(arg[iarg], "region") == 0) {
     wallstyle = REGION;
     if (iarg + 2 > narg) error->all(FLERR, "fix icedem/wall: region needs a region ID");
@@ -120,9 +138,9 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
   // ---- keywords
   while (iarg < narg) {
     if (strcmp(arg[iarg], "move") == 0) {
-      if (wallstyle == REGION)
-        error->all(FLERR, "fix icedem/wall: keyword move is for planes; a region moves with "
-                          "the move/rotate keywords of the region command");
+      if (wallstyle == REGION || wallstyle == PLANE)
+        error->all(FLERR, "fix icedem/wall: keyword move is for xplane and yplane walls; a "
+                          "region moves with the move/rotate keywords of the region command");
       if (iarg + 3 > narg) error->all(FLERR, "fix icedem/wall: keyword move needs VLO VHI");
       vlo = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       vhi = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
@@ -132,7 +150,7 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
     }
   }
 
-  if (wallstyle != REGION) {
+  if (wallstyle == XPLANE || wallstyle == YPLANE) {
     if (domain->triclinic) error->all(FLERR, "fix icedem/wall planes require an orthogonal box");
     if (domain->periodicity[dim])
       error->all(FLERR, "fix icedem/wall: cannot place a {} wall in a periodic dimension",
@@ -153,7 +171,7 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
   dynamic_group_allow = 1;
 
   if (friction) {
-    nslot = (wallstyle == REGION) ? region->tmax : 2;
+    nslot = (wallstyle == REGION) ? region->tmax : (wallstyle == PLANE ? 1 : 2);
     if (nslot < 1) nslot = 1;
     if (nslot > MAXSLOT)
       error->all(FLERR,
@@ -335,6 +353,27 @@ void FixIcedemWall::post_force(int /*vflag*/)
   fwall_local[0] = fwall_local[1] = 0.0;
   ncontact_local = 0.0;
   vec_step_ok = 0;
+
+  if (wallstyle == PLANE) {
+    const double vw[2] = {0.0, 0.0};
+    const double px = ppoint[0], py = ppoint[1], nx = pnormal[0], ny = pnormal[1];
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) {
+        forget(i);
+        continue;
+      }
+      // distance of the centre from the plane, > 0 on the discs' side; in
+      // the operation order of region plane's (with its zero z term)
+      const double dot = (x[i][0] - px) * nx + (x[i][1] - py) * ny + x[i][2] * 0.0;
+      if (dot < radius[i] && dot >= 0.0) {
+        const Vec2 d(-(dot * nx), -(dot * ny));
+        contact(i, 0, d, vw, update_history);
+      } else {
+        clear_slot(i, 0);
+      }
+    }
+    return;
+  }
 
   if (wallstyle != REGION) {
     double wlo, whi;

@@ -45,13 +45,14 @@ class FixIcedemWall : public Fix {
   double memory_usage() override;
 
  protected:
-  enum WallStyle { XPLANE, YPLANE, REGION };
+  enum WallStyle { XPLANE, YPLANE, REGION, PLANE };
   int wallstyle;
   int dim;                      // 0 (xplane) or 1 (yplane)
   int haslo, hashi;             // plane walls present
   double lo0, hi0;              // plane positions at time_origin
   double vlo, vhi;              // plane velocities along +x (+y)
   bigint time_origin;           // time step at which the planes are at lo0, hi0
+  double ppoint[2], pnormal[2];    // plane: a point on it, unit normal (towards the discs)
   char *idregion;
   class Region *region;
   int region_reset;             // restart data of the region did not match

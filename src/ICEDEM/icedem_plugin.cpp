@@ -19,6 +19,7 @@
 #include "fix_icedem_buoyancy.h"
 #include "fix_icedem_contact_history.h"
 #include "fix_icedem_creep.h"
+#include "fix_icedem_feed.h"
 #include "fix_icedem_nve.h"
 #include "fix_icedem_wall.h"
 #include "icedem_create_beams.h"
@@ -105,6 +106,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                      "ICEDEM " ICEDEM_VERSION " disc integrator (symplectic Euler / Verlet)");
   r.v2<FixIcedemWall>("fix", "icedem/wall",
                       "ICEDEM " ICEDEM_VERSION " walls and bed (planes or region), contact law + friction");
+  r.v2<FixIcedemFeed>("fix", "icedem/feed",
+                      "ICEDEM " ICEDEM_VERSION " inflow: a group pushed rigidly at a ramped speed");
   r.v2<ComputeIcedemFragments>("compute", "icedem/fragments",
                                "ICEDEM " ICEDEM_VERSION " fragments of the beam network");
   r.v2<ComputeIcedemBeams>("compute", "icedem/beams",

@@ -60,7 +60,12 @@ WALLS = ("fix 1 all icedem/nve\n"
          "fix floor all icedem/wall ks 1.0e4 gamma 10.0 friction 0.5 400.0 30.0 region bed\n"
          "fix sides all icedem/wall ks 1.0e4 gamma 10.0 friction 0.3 300.0 xplane -2.0 15.0 "
          "move 0.01 -0.01\n"
-         "fix lid all icedem/wall ks 1.0e4 gamma 10.0 yplane NULL 14.0 move 0.0 -0.05\n")
+         "fix lid all icedem/wall ks 1.0e4 gamma 10.0 yplane NULL 14.0 move 0.0 -0.05\n"
+         "fix slope all icedem/wall ks 1.0e4 gamma 10.0 friction 0.4 300.0 plane 14.0 3.0 -1.0 0.05\n")
+FEED = ("group back id 1:28\n"
+        "group rest subtract all back\n"
+        "fix 1 rest icedem/nve\n"
+        "fix push back icedem/feed 0.4 0.1 ramp 0.2\n")
 SEA = ("fix 1 all icedem/nve\n"
        "fix grav all gravity 0.5 vector 0 -1 0\n"
        "variable tide equal 5.0+0.5*sin(3.0*step*dt)\n"
@@ -86,7 +91,15 @@ CASES = [
           splits=(100, 105)),
     _case("creep-2ranks", fixes=CREEP, thermo_extra=" f_creep[1] f_creep[2] f_creep[3]",
           nprocs=2, splits=(100,)),
-    _case("walls", fixes=WALLS, boundary="f f p", thermo_extra=" f_floor f_sides f_lid"),
+    _case("walls", fixes=WALLS, boundary="f f p",
+          thermo_extra=" f_floor f_sides f_lid f_slope f_slope[6]"),
+    _case("feed", fixes=FEED, boundary="f f p",
+          thermo_extra=" f_push[1] f_push[2] f_push[3] f_push[4]"),
+    # a NULL component is integrated by velocity Verlet: undamped, as nve-verlet above
+    dict(_case("feed-null", fixes=FEED.replace("0.4 0.1", "0.4 NULL"), boundary="f f p",
+               thermo_extra=" f_push[1] f_push[3]"),
+         styles=CONTACT.format(opts="", fric="").replace("100.0 0.2", "100.0 0.0")
+         + "bond_style icedem/beam\n" + "bond_coeff 1 100.0 10.0 0.0 0.0 0.02\n"),
     _case("buoyancy", fixes=SEA, boundary="f f p", thermo_extra=" f_sea"),
 ]
 
@@ -206,6 +219,7 @@ def _keywords(src):
     ("fix_icedem_creep.cpp", "icedem/creep"),
     ("fix_icedem_wall.cpp", "icedem/wall"),
     ("fix_icedem_buoyancy.cpp", "icedem/buoyancy"),
+    ("fix_icedem_feed.cpp", "icedem/feed"),
 ])
 def test_every_keyword_is_in_the_table(src, style):
     used = " ".join(c["styles"] + c["fixes"] for c in CASES)

@@ -539,6 +539,11 @@ ERRORS = {
     "bad_style": ("fix w all icedem/wall ks 1 gamma 1 zplane 0 1", r"unknown wall style zplane"),
     "lo_hi": ("fix w all icedem/wall ks 1 gamma 1 yplane 3 2", r"must be below HI"),
     "both_null": ("fix w all icedem/wall ks 1 gamma 1 yplane NULL NULL", r"both planes are NULL"),
+    "plane_args": ("fix w all icedem/wall ks 1 gamma 1 plane 0 0 1", r"plane needs PX PY NX NY"),
+    "plane_zero_normal": ("fix w all icedem/wall ks 1 gamma 1 plane 0 0 0 0",
+                          r"plane normal \(0, 0\) must be a finite nonzero vector"),
+    "plane_move": ("fix w all icedem/wall ks 1 gamma 1 plane 0 0 0 1 move 0 1",
+                   r"keyword move is for xplane and yplane"),
 }
 
 
@@ -592,3 +597,41 @@ run 2000
     # rolling without slipping under a push F at the centre: friction F/3
     assert abs(fx_before) == pytest.approx(2.0 / 3.0, rel=0.05)
     assert abs(fx_after) < 0.05 * abs(fx_before)
+
+
+# ---- plane: the region plane's forces without the region ------------------------
+
+def _slope_deck(style, tmp_path, tag):
+    """Three bonded discs and two loose ones dropped on a sloping bed with
+    friction: the bed as a region plane or as the fix's own plane."""
+    x = [[-1.0, 2.0], [0.0, 2.2], [1.0, 2.1], [-2.5, 1.2], [2.0, 1.6]]
+    write_data(tmp_path / "slope.data", x, [R] * 5, bonds=[(1, 2), (2, 3)],
+               box=(-5.0, 5.0, -3.0, 10.0), vel=[[0.3, 0.0, 0.0]] * 5)
+    bed = ("region bed plane 0.0 0.5 0.0 -0.3 0.95 0.0 side in\n"
+           f"fix bed all icedem/wall ks {KS} gamma 5.0 friction {MU} {KT} {GT} region bed\n"
+           if style == "region" else
+           f"fix bed all icedem/wall ks {KS} gamma 5.0 friction {MU} {KT} {GT} "
+           "plane 0.0 0.5 -0.3 0.95\n")
+    return (deck_header(boundary="f f p", cutoff=3.0) + "read_data slope.data\n"
+            f"set group all density/disc {RHO}\n"
+            "pair_style icedem/contact\npair_coeff * * 100.0 0.2\n"
+            + BEAM.format(smu=5.0, bmu=0.5)
+            + f"fix nve all icedem/nve\nfix g all gravity {G} vector 0 -1 0\n" + bed
+            + f"timestep {DT}\nneighbor 0.3 bin\nneigh_modify every 1 delay 0 check yes\n"
+            "thermo_style custom step ke f_bed f_bed[1] f_bed[2] f_bed[3] f_bed[6]\n"
+            "thermo_modify format float %.17g\nthermo 500\n"
+            f"dump d all custom 500 dump.{tag} id x y vx vy omegaz fx fy tqz\n"
+            "dump_modify d format float %.17g sort id\nrun 6000\n")
+
+
+def test_plane_equals_region_plane_bit_for_bit(tmp_path):
+    outs = {}
+    for style in ("region", "plane"):
+        _, out = run_lmp(_slope_deck(style, tmp_path, style), tmp_path, name=f"in.{style}")
+        outs[style] = out
+    rows = {k: [ln for ln in thermo_lines(v) if not ln.startswith("Step")] for k, v in outs.items()}
+    assert rows["plane"] == rows["region"]
+    assert (tmp_path / "dump.plane").read_text() == (tmp_path / "dump.region").read_text()
+    # the discs reached the bed, slid on it with friction and dissipated energy
+    last = [float(v) for v in rows["plane"][-1].split()]
+    assert last[6] >= 2 and last[5] > 0.0
