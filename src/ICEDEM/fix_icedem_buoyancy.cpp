@@ -13,6 +13,7 @@
 #include "fix_icedem_buoyancy.h"
 
 #include "atom.h"
+#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "input.h"
@@ -134,7 +135,12 @@ void FixIcedemBuoyancy::post_force(int /*vflag*/)
   if (level_var) {
     modify->clearstep_compute();
     level = input->variable->compute_equal(level_ivar);
-    modify->addstep_compute(update->ntimestep + 1);
+    // schedule for the next step only the computes the formula invoked:
+    // Modify::addstep_compute (22 Jul 2025) schedules every time-dependent
+    // compute, which makes all force styles compute energies and virial on
+    // every step even for a formula of step and time alone
+    for (Compute *c : modify->get_compute_list())
+      if (c->timeflag && c->invoked_flag) c->addstep(update->ntimestep + 1);
   }
 
   double **x = atom->x;
