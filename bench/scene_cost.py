@@ -12,7 +12,7 @@ and reports phase 2's disc-steps per second per core and each piece's share:
     -sea      no fix icedem/buoyancy (phase 2)
     -melt     no melt (no group evaluation, no delete_atoms between segments)
     -bed      the bed wall without friction
-    -feed     no pushed back block (fix move)
+    -feed     no pushed back block (fix icedem/feed)
     bare      beams, contacts and fix icedem/nve only (no gravity, no walls,
               no buoyancy), i.e. the lattice benchmark on the same discs
 
@@ -59,7 +59,7 @@ def _at_phase2(text, line):
 
 def variants(deck):
     # the same thermo output in every variant (without the fixes switched off)
-    deck = re.sub(r" f_(creep|sea)\[\d\]", "", deck)
+    deck = re.sub(r" f_(creep|sea|push)\[\d\]", "", deck)
     dump = lambda t: _off(_off(t, r"^dump\s+discs"), r"^dump_modify\s+discs")  # noqa: E731
     creep = lambda t: _off(t, r"^fix\s+creep", continued=True)  # noqa: E731
     sea = lambda t: _at_phase2(t, "unfix sea")  # noqa: E731

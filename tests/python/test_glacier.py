@@ -88,8 +88,8 @@ def _restart_pair(tmp_path, extra, gen=("--acceleration", "1000", "--water", "60
     _scene(tmp_path, "--length", "80", "--sea-extent", "80", *gen)
     base = {"settle": 1000, "seg": 500, "thermo": 100, "steps": 4000, "bal": 0, **extra}
     a = _run(tmp_path, {**base, "write_at": k, "restart_file": "mid.restart"}, "log.A")
-    step0 = 1000
-    b = _run(tmp_path, {**base, "restart": "mid.restart", "start_seg": k + 1, "step0": step0,
+    step0 = 1000    # the first step of phase 2 (the feed's time origin is in the restart file)
+    b = _run(tmp_path, {**base, "restart": "mid.restart", "start_seg": k + 1,
                         "dumpfile": "dump.B"}, "log.B")
     ta, tb = _thermo_lines(a), _thermo_lines(b)
     restart_step = step0 + k * 500
