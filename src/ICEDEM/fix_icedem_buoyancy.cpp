@@ -143,41 +143,49 @@ void FixIcedemBuoyancy::post_force(int /*vflag*/)
       if (c->timeflag && c->invoked_flag) c->addstep(update->ntimestep + 1);
   }
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
+  const double *x = atom->x[0], *v = atom->v[0], *w = atom->omega[0];
+  double *f = atom->f[0], *t = atom->torque[0];
   const double *radius = atom->radius;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
   const double wg = rho_w * grav;
-  const double half_rho_cd = 0.5 * rho_w * c_quad;
+  // 0.5 rho_w C_D times 2 (the wetted width 2 r frac), hoisted: the same
+  // product the per-disc formula forms first
+  const double rho_cd = 0.5 * rho_w * c_quad * 2.0;
 
   double energy = 0.0, fx = 0.0, fy = 0.0, nsub = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double r = radius[i];
-    const double d = x[i][1] - level;    // centre height above the water line
-    if (d >= r) continue;                // dry: nothing to do
-    double area, moment;
-    submerged(r, d, area, moment);
-    const double frac = area / (MY_PI * r * r);
+    const double d = x[3 * i + 1] - level;    // centre height above the water line
+    if (d >= r) continue;                     // dry: nothing to do
+    const double vx = v[3 * i], vy = v[3 * i + 1];
+    double area, moment, k = 0.0;
+    if (d <= -r) {
+      // under water: the whole disc (area / (pi r^2) = 1 exactly)
+      area = MY_PI * r * r;
+      moment = -d * area;
+      if (c_quad > 0.0) k = rho_cd * r * std::sqrt(vx * vx + vy * vy);
+    } else {
+      submerged(r, d, area, moment);
+      if (c_quad > 0.0) {
+        const double frac = area / (MY_PI * r * r);
+        k = rho_cd * r * frac * std::sqrt(vx * vx + vy * vy);
+      }
+    }
     double bx = 0.0, by = wg * area;
     if (c_lin > 0.0) {
-      bx -= c_lin * area * v[i][0];
-      by -= c_lin * area * v[i][1];
+      bx -= c_lin * area * vx;
+      by -= c_lin * area * vy;
     }
     if (c_quad > 0.0) {
-      // wetted width ~ 2 r * submerged fraction
-      const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1]);
-      const double k = half_rho_cd * 2.0 * r * frac * speed;
-      bx -= k * v[i][0];
-      by -= k * v[i][1];
+      // quadratic drag on the wetted width 2 r frac: k = 1/2 rho_w C_D 2 r frac |v|
+      bx -= k * vx;
+      by -= k * vy;
     }
-    if (c_spin > 0.0) torque[i][2] -= c_spin * area * r * r * omega[i][2];
-    f[i][0] += bx;
-    f[i][1] += by;
+    if (c_spin > 0.0) t[3 * i + 2] -= c_spin * area * r * r * w[3 * i + 2];
+    f[3 * i] += bx;
+    f[3 * i + 1] += by;
     fx += bx;
     fy += by;
     energy += wg * moment;
