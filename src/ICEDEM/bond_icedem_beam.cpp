@@ -375,8 +375,7 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
   double *f0 = atom->f[0], *t0 = atom->torque[0];
   const double *x0 = atom->x[0], *v0 = atom->v[0], *w0 = atom->omega[0], *q0 = atom->quat[0];
   const char *bsw = history->entry_swap();
-  const double *const *hrow = history->rows();    // entry n: hrow[i1] + bsl[n] * NREF
-  const int *bsl = history->entry_slots();
+  const double *const *bref = history->entry_ref_ptrs();    // entry n's reference
   // a creep fix checks at the end of this step: keep the beam energies
   double *ben = nullptr;
   if (energy_step == update->ntimestep) {
@@ -417,7 +416,7 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
         __builtin_prefetch(w0 + 3 * j + 2);
         __builtin_prefetch(q0 + 4 * j);
         // the entry's reference, in the row of its owned atom
-        __builtin_prefetch(hrow[bl[3 * (n + PREFETCH)]] + bsl[n + PREFETCH] * FixIcedemBeamHistory::NREF);
+        __builtin_prefetch(bref[n + PREFETCH]);
       }
 #endif
       // disc a is the one with the lower ID, from the entry's flag set at the
@@ -425,7 +424,7 @@ template <int EVFLAG, bool DAMP, int CRIT> void BondIcedemBeam::eval()
       // ends' IDs from memory, and a branch on their random order mispredicts)
       const int sw = -static_cast<int>(bsw[n]);
       const int a = i1 ^ ((i1 ^ i2) & sw), b = i1 ^ i2 ^ a;
-      const double *ref = hrow[i1] + bsl[n] * FixIcedemBeamHistory::NREF;
+      const double *ref = bref[n];
       if (ref[ICEDEM::REF_L0] == 0.0 && !set_reference(n, i1, i2)) continue;
       const double *xa = x0 + 3 * a, *xb = x0 + 3 * b;
       const double *va = v0 + 3 * a, *vb = v0 + 3 * b;

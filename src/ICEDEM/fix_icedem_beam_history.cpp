@@ -38,7 +38,7 @@ static_assert(FixIcedemBeamHistory::NREF == ICEDEM::REF_SIZE, "history layout");
 /* ---------------------------------------------------------------------- */
 
 FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bswap(nullptr),
+    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bref(nullptr), bswap(nullptr),
     want_ev(false), maxbondlist(0),
     firstentry(nullptr), maxfirst(0), nbroken_total(0),
     nbroken_step(0), laststep(-1), nbroken_pending(0)
@@ -71,6 +71,7 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(hist);
   memory->destroy(bslot);
+  memory->sfree(bref);
   memory->destroy(bswap);
   memory->destroy(firstentry);
 }
@@ -345,8 +346,12 @@ void FixIcedemBeamHistory::post_neighbor()
   if (nbondlist > maxbondlist) {
     maxbondlist = nbondlist + nbondlist / 64 + 64;    // beams mostly break: little margin
     memory->destroy(bslot);
+    memory->sfree(bref);
     memory->destroy(bswap);
     memory->create(bslot, maxbondlist, "icedem/beam:bslot");
+    // (memory->create refuses arrays of pointers)
+    bref = static_cast<double **>(
+        memory->smalloc((bigint) maxbondlist * sizeof(double *), "icedem/beam:bref"));
     memory->create(bswap, maxbondlist, "icedem/beam:bswap");
   }
   if (atom->nlocal > maxfirst) {
@@ -382,6 +387,7 @@ void FixIcedemBeamHistory::post_neighbor()
         break;
       }
       bslot[n] = m;
+      bref[n] = hist[i] + m * NREF;
       bswap[n] = (tag[i] > bond_atom[i][m]) ? 1 : 0;
       n++;
     }
@@ -492,7 +498,7 @@ int FixIcedemBeamHistory::maxsize_restart()
 double FixIcedemBeamHistory::memory_usage()
 {
   return (double) atom->nmax * row(nslot) * sizeof(double) +
-      (double) maxbondlist * (sizeof(int) + sizeof(char));
+      (double) maxbondlist * (sizeof(int) + sizeof(double *) + sizeof(char));
 }
 
 /* ----------------------------------------------------------------------
@@ -682,7 +688,10 @@ void FixIcedemBeamHistory::end_of_step()
     if (bondlist[n][2] <= 0) continue;
     const int i = bondlist[n][0];
     const int m = find_slot(i, tag[bondlist[n][1]]);
-    if (m >= 0) bslot[n] = m;
+    if (m >= 0) {
+      bslot[n] = m;
+      bref[n] = hist[i] + m * NREF;
+    }
   }
 }
 

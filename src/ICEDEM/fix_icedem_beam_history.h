@@ -99,6 +99,9 @@ class FixIcedemBeamHistory : public Fix {
   // entry n's reference is rows()[i1] + entry_slots()[n] * NREF
   const double *const *rows() const { return hist; }
   const int *entry_slots() const { return bslot; }
+  // the same as pointers, entry n's reference at entry_ref_ptrs()[n] (set at
+  // each neighbour build; valid until rows move: beams added, atoms migrate)
+  const double *const *entry_ref_ptrs() const { return bref; }
   // per entry 1 if atom2 has the lower ID (is disc a)
   const char *entry_swap() const { return bswap; }
   // first sight of the beam of entry n (owned atom i1, partner i2): store its
@@ -159,6 +162,7 @@ class FixIcedemBeamHistory : public Fix {
  private:
   double **hist;    // per atom: row(nslot) values (refs, then packed partner IDs)
   int *bslot;       // per bondlist entry: slot index in the owning atom
+  double **bref;    // per bondlist entry: its reference, hist[i1] + bslot * NREF
   char *bswap;      // per bondlist entry: 1 if atom2 has the lower ID (is disc a)
   int nslot;        // slots per atom row (grows with the atoms' bonds, never shrinks)
   std::vector<IcedemBreakEvent> events;
