@@ -21,10 +21,16 @@ deck itself stays the main example.  Phase 2 is the sum of the segments'
 loop times ("Loop time of"), its disc-steps the sum of atoms x steps.
 
     .venv/bin/python bench/scene_cost.py [--rounds 3] [--steps 10000] [--np 2]
+
+--paired full,bare runs just those two variants, started together in each
+round (1 rank each unless --np), so that both share the machine's state (on a
+loaded VM the most robust ratio); --deck FILE takes another deck (e.g. an
+older in.glacier from git) for the variants.
 """
 
 import argparse
 import re
+from concurrent.futures import ThreadPoolExecutor
 import shutil
 import subprocess
 import sys
@@ -91,22 +97,39 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--steps", type=int, default=10000, help="phase-2 steps (segments of 2000)")
     ap.add_argument("--settle", type=int, default=1000)
-    ap.add_argument("--np", type=int, default=2)
+    ap.add_argument("--np", type=int, default=None, help="ranks per run (default 2; 1 paired)")
+    ap.add_argument("--paired", default=None, help="two variants run together, e.g. full,bare")
+    ap.add_argument("--deck", default=str(EX / "in.glacier"))
     a = ap.parse_args(argv)
+    if a.np is None:
+        a.np = 1 if a.paired else 2
     py = str(ROOT / ".venv" / "bin" / "python")
     with tempfile.TemporaryDirectory() as tmp:
         wd = Path(tmp)
         for f in ("make_glacier.py", "surface.txt", "bed.txt"):
             shutil.copy(EX / f, wd)
         subprocess.run([py, "make_glacier.py"], cwd=wd, check=True, capture_output=True)
-        decks = variants((EX / "in.glacier").read_text())
+        decks = variants(Path(a.deck).read_text())
+        run = lambda name: run_deck(decks[name], wd, nprocs=a.np,  # noqa: E731
+                                    name=f"in.{name.strip('-')}", log="none",
+                                    variables={"settle": a.settle, "steps": a.steps, "python": py},
+                                    timeout=1800)
+        if a.paired:
+            pair = a.paired.split(",")
+            for r in range(a.rounds):
+                with ThreadPoolExecutor(2) as ex:
+                    outs = list(ex.map(run, pair))
+                rate = []
+                for name, res in zip(pair, outs):
+                    sec, ds = phase2(res.output)
+                    rate.append(ds / (sec * a.np))
+                print(f"round {r + 1} {pair[0]} {rate[0]:.4g} {pair[1]} {rate[1]:.4g} "
+                      f"disc-steps/s/core, ratio {rate[0] / rate[1]:.3f}", flush=True)
+            return
         rates = {k: [] for k in decks}
         for r in range(a.rounds):
-            for name, text in decks.items():
-                res = run_deck(text, wd, nprocs=a.np, name=f"in.{name.strip('-')}", log="none",
-                               variables={"settle": a.settle, "steps": a.steps, "python": py},
-                               timeout=1800)
-                sec, ds = phase2(res.output)
+            for name in decks:
+                sec, ds = phase2(run(name).output)
                 rates[name].append(ds / (sec * a.np))
                 print(f"round {r + 1} {name:7s} {sec:7.2f} s  {ds / (sec * a.np):.4g} "
                       "disc-steps/s/core", flush=True)
