@@ -38,7 +38,7 @@ static_assert(FixIcedemBeamHistory::NREF == ICEDEM::REF_SIZE, "history layout");
 /* ---------------------------------------------------------------------- */
 
 FixIcedemBeamHistory::FixIcedemBeamHistory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), hist(nullptr), bslot(nullptr), bref(nullptr), bswap(nullptr),
+    Fix(lmp, narg, arg), hist(nullptr), nbal(nullptr), bslot(nullptr), bref(nullptr), bswap(nullptr),
     want_ev(false), maxbondlist(0),
     firstentry(nullptr), maxfirst(0), nbroken_total(0),
     nbroken_step(0), laststep(-1), nbroken_pending(0)
@@ -70,6 +70,7 @@ FixIcedemBeamHistory::~FixIcedemBeamHistory()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(hist);
+  memory->destroy(nbal);
   memory->destroy(bslot);
   memory->sfree(bref);
   memory->destroy(bswap);
@@ -376,7 +377,15 @@ void FixIcedemBeamHistory::post_neighbor()
   ensure_slots_for_bonds();
   int n = 0, bad = 0;
   for (int i = 0; i < nlocal; i++) {
-    align_slots(i);
+    // slots stay aligned with the bonds through this fix's own edits, sorting
+    // and migration; a disc whose bond count changed since its last alignment
+    // (beams broken or added, a new or migrated disc: -1) is aligned again.
+    // Checking every disc at every build would read every row's partner IDs,
+    // a cache miss per disc (4-5 % of the benchmark run)
+    if (nbal[i] != num_bond[i]) {
+      align_slots(i);
+      nbal[i] = num_bond[i];
+    }
     firstentry[i] = n;
     for (int m = 0; m < num_bond[i] && n < nbondlist; m++) {
       if (bond_type[i][m] <= 0) continue;
@@ -405,16 +414,19 @@ void FixIcedemBeamHistory::post_neighbor()
 void FixIcedemBeamHistory::grow_arrays(int nmax)
 {
   if (nslot > 0) memory->grow(hist, nmax, row(nslot), "icedem/beam:hist");
+  memory->grow(nbal, nmax, "icedem/beam:nbal");
 }
 
 void FixIcedemBeamHistory::copy_arrays(int i, int j, int /*delflag*/)
 {
   if (nslot > 0) memcpy(hist[j], hist[i], row(nslot) * sizeof(double));
+  nbal[j] = nbal[i];
 }
 
 void FixIcedemBeamHistory::set_arrays(int i)
 {
   if (nslot > 0) memset(hist[i], 0, row(nslot) * sizeof(double));
+  nbal[i] = -1;
   if (datarec.empty() || i >= atom->nlocal) return;
   // after read_data (both passes): atom i's bonds are known, so its lines of
   // section IcedemBeams go into the matching slots, and every bond must have
@@ -466,6 +478,7 @@ int FixIcedemBeamHistory::pack_exchange(int i, double *buf)
 
 int FixIcedemBeamHistory::unpack_exchange(int nlocal, double *buf)
 {
+  nbal[nlocal] = -1;
   return unpack_row(nlocal, buf);
 }
 
@@ -482,6 +495,7 @@ void FixIcedemBeamHistory::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  nbal[nlocal] = -1;
   unpack_row(nlocal, &extra[nlocal][m + 1]);
 }
 
@@ -498,6 +512,7 @@ int FixIcedemBeamHistory::maxsize_restart()
 double FixIcedemBeamHistory::memory_usage()
 {
   return (double) atom->nmax * row(nslot) * sizeof(double) +
+      (double) atom->nmax * sizeof(int) +
       (double) maxbondlist * (sizeof(int) + sizeof(double *) + sizeof(char));
 }
 
@@ -706,7 +721,10 @@ void FixIcedemBeamHistory::setup_pre_exchange()
   // atoms' bonds without this fix: align the slots before atoms migrate or
   // removed beams are compacted (both keep only the first num_bond slots)
   ensure_slots_for_bonds();
-  for (int i = 0; i < atom->nlocal; i++) align_slots(i);
+  for (int i = 0; i < atom->nlocal; i++) {
+    align_slots(i);
+    nbal[i] = atom->num_bond[i];
+  }
   nbroken_pending = 1;    // a restart file may hold beams broken before it was written
   pre_exchange();
 }

@@ -161,6 +161,7 @@ class FixIcedemBeamHistory : public Fix {
 
  private:
   double **hist;    // per atom: row(nslot) values (refs, then packed partner IDs)
+  int *nbal;        // per atom: num_bond when its slots were last aligned (-1: never)
   int *bslot;       // per bondlist entry: slot index in the owning atom
   double **bref;    // per bondlist entry: its reference, hist[i1] + bslot * NREF
   char *bswap;      // per bondlist entry: 1 if atom2 has the lower ID (is disc a)
