@@ -67,7 +67,8 @@ def _cmd_material(args):
                      tensile_strength=args.tensile_strength, n=args.n, A=args.A, T=T,
                      damping=args.damping, acceleration=args.acceleration,
                      safety=args.safety, stiffness=args.stiffness,
-                     strength_factor=args.strength_factor)
+                     strength_factor=args.strength_factor, glen_factor=args.glen_factor,
+                     calibration_lattice=args.calibration_lattice)
     card.write_include(args.out, seed=args.seed, creep=not args.no_creep)
     if args.json:
         with open(args.json, "w") as f:
@@ -308,8 +309,14 @@ def build_parser():
                     help="time step = safety x critical step (default 0.5)")
     sp.add_argument("--stiffness", default="auto", choices=("auto", "linear", "eq8"),
                     help="ks, kb from the lattice's linear moduli (periodic lattices) or Eq. 8")
-    sp.add_argument("--strength-factor", dest="strength_factor", type=float, default=1.0,
-                    help="multiplies the mean-field break threshold (default 1)")
+    sp.add_argument("--strength-factor", dest="strength_factor", default=1.0,
+                    type=lambda v: v if v == "measured" else float(v),
+                    help="multiplies the mean-field break threshold (default 1; 'measured': "
+                    "the weakest-link law at the lattice's disc count, doc/material.md)")
+    sp.add_argument("--glen-factor", dest="glen_factor", type=float, default=1.0,
+                    help="measured A of this lattice family / the card's A (default 1)")
+    sp.add_argument("--calibration-lattice", dest="calibration_lattice",
+                    help="periodic sample of the same lattice to calibrate ks, kb on")
     sp.add_argument("--seed", type=int, default=4711, help="seed of fix icedem/creep")
     sp.add_argument("--no-creep", dest="no_creep", action="store_true",
                     help="write the fix icedem/creep line as a comment")

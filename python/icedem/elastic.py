@@ -36,7 +36,7 @@ import numpy as np
 __all__ = ["beam_geometry", "affine_energy", "affine_stiffness", "linear_stiffness",
            "isotropic_moduli", "write_lattice_data", "stable_timestep", "damping_rates",
            "MODULI_DECK", "moduli_variables", "write_moduli_params", "measure_moduli",
-           "Lattice", "make_periodic_lattice"]
+           "Lattice", "make_periodic_lattice", "jittered_periodic_lattice", "open_in_y"]
 
 
 # ---------------------------------------------------------------------------
@@ -203,6 +203,48 @@ def make_periodic_lattice(n, C, seed=1, dmin=0.5, dmax=2.0, phi=0.84, aspect=1.0
     x, r, box = packing
     b = delaunay_beams_periodic(x, r, C, box)
     return Lattice(x, r, b.pairs, b.shift, box, C)
+
+
+def jittered_periodic_lattice(nx, ny, a=1.0, jitter=0.08, C=1.2, seed=1):
+    """Jittered triangular lattice periodic in x and y (the lattice family of
+    examples/creep, without its floor and platen rows): nx x ny sites of
+    spacing a (ny even), each moved uniformly in [-jitter a, jitter a]^2
+    (``icedem.scene.jitter_square``), radii half the nearest-neighbour
+    distance (minimum image), beams Delaunay + C (Eq. 7,
+    ``lattice.delaunay_beams_periodic``).  Box (0, nx a, 0, ny a sqrt(3)/2).
+    The same (nx, ny, a, jitter, seed) gives the same lattice; halving a and
+    doubling nx, ny gives the same physical sample at twice the resolution."""
+    from scipy.spatial import cKDTree
+
+    from .lattice import delaunay_beams_periodic
+    from .scene import jitter_square, triangular_sites
+
+    if ny % 2:
+        raise ValueError(f"jittered_periodic_lattice: ny = {ny} must be even (periodic rows)")
+    rng = np.random.default_rng(seed)
+    L = np.array([nx * a, ny * a * np.sqrt(3.0) / 2.0])
+    x = np.mod(jitter_square(triangular_sites(nx, ny, a), jitter * a, rng), L)
+    d, _ = cKDTree(x, boxsize=L).query(x, k=2)
+    r = 0.5 * d[:, 1]
+    box = (0.0, float(L[0]), 0.0, float(L[1]))
+    b = delaunay_beams_periodic(x, r, C, box)
+    return Lattice(x, r, b.pairs, b.shift, box, C)
+
+
+def open_in_y(lat, margin=None):
+    """The lattice cut open at y = ylo: beams through the y boundary removed
+    (a bar periodic in x with free top and bottom faces), box grown by
+    ``margin`` (default 3 mean diameters) at both faces.  Returns (x, radius,
+    pairs, box) for ``icedem.scene.write_data(..., periodic=(True, False))``;
+    the sample height (the periodic box's ly) is lat.box[3] - lat.box[2]."""
+    keep = lat.shift[:, 1] == 0
+    if margin is None:
+        margin = 6.0 * float(lat.radius.mean())
+    lo = np.array([lat.box[0], lat.box[2]])
+    L = np.array([lat.box[1] - lat.box[0], lat.box[3] - lat.box[2]])
+    x = lo + np.mod(lat.x - lo, L)
+    box = (lat.box[0], lat.box[1], lat.box[2] - margin, lat.box[3] + margin)
+    return x, lat.radius, lat.pairs[keep], box
 
 
 def write_lattice_data(path, lat, density=1.0, triclinic=True, max_overlap=0.02,

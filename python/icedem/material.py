@@ -26,7 +26,8 @@ from .moduli import NU_MAX, NU_MIN, beams_from_moduli, moduli_from_beams
 
 __all__ = ["MaterialError", "LatticeGeometry", "MaterialCard", "read_lattice",
            "glen_A", "make_card", "critical_timestep", "GLEN_CALIBRATION",
-           "R_GAS", "A_STAR", "T_STAR", "Q_COLD", "Q_WARM"]
+           "R_GAS", "A_STAR", "T_STAR", "Q_COLD", "Q_WARM", "STRENGTH_LAW",
+           "measured_strength_factor"]
 
 # Cuffey & Paterson (2010), The Physics of Glaciers, 4th ed., Eq. 3.35 and Table 3.4:
 # A = A* exp(-Q_c/R (1/T_h - 1/T*)), A* = 3.5e-25 Pa^-3 s^-1 at T* = 263 K,
@@ -54,12 +55,44 @@ GLEN_CALIBRATION = {
         "source": "examples/creep m2_scaled.json, whole block, one seed, free fit n = 4.98"},
 }
 
+# Tensile strength of a bar of the jittered triangular lattice (examples/material,
+# studies/material): the peak stress of a bar pulled in uniaxial tension, periodic along
+# the pull, is a fraction of the mean-field threshold that falls with the number of
+# discs of the sample (the model is scale-free: d/2 on a sample L gives the same bar as
+# d on 2L, only L/d counts; the first beam break is the peak): mean of 4 seeds at 256 discs
+# 0.520, of 3 seeds at 1024 discs 0.467 (seed sd 13 %): S(N) = 0.520 (N/256)^-0.078.
+STRENGTH_LAW = {"S0": 0.520, "N0": 256, "beta": 0.078,
+                "source": "examples/material: bar in tension, jittered triangular lattice "
+                          "C = 1.2, nu = 0.3, 4 + 3 seeds at 256 and 1024 discs (sd 13 %)"}
+
 RATE_N_DT = 0.02        # re-creation probability per check (fix_icedem_creep.md: < 0.02-0.05)
 N_CHECK_MAX = 1000
 
 
 class MaterialError(ValueError):
     """A bad input of the material card (one clear message each)."""
+
+
+def measured_strength_factor(n_discs: int) -> float:
+    """The strength factor that corrects the mean-field threshold for the measured
+    weakest-link strength of a sample of ``n_discs`` discs (``STRENGTH_LAW``):
+    1 / (S0 (n_discs / N0)^-beta).  make_card(strength_factor="measured") uses it
+    with the lattice's disc count.
+
+    Parameters
+    ----------
+    n_discs : int
+        Discs of the loaded sample (> 0).
+
+    Returns
+    -------
+    float
+        The factor (1.92 at 256 discs, 2.14 at 1024).
+    """
+    if not n_discs > 0:
+        raise MaterialError(f"material: n_discs = {n_discs} must be > 0")
+    L = STRENGTH_LAW
+    return 1.0 / (L["S0"] * (n_discs / L["N0"]) ** (-L["beta"]))
 
 
 def glen_A(T: float) -> float:
@@ -301,6 +334,7 @@ class MaterialCard:
     lattice: str
     stiffness_method: str
     strength_factor: float
+    glen_factor: float = 1.0
     # lattice
     n_discs: int = 0
     n_beams: int = 0
@@ -338,6 +372,7 @@ class MaterialCard:
     check_every: int = 1
     creep_status: str = ""
     A_effective: float = 0.0
+    acceleration_max: float = 0.0
     # time step
     dt_crit: float = 0.0
     dt: float = 0.0
@@ -380,7 +415,9 @@ class MaterialCard:
             f"# break stress threshold = {g(self.strength_factor)} x tensile strength x ks / "
             "(Y <l0^2>): the fibre stress of a beam along",
             "# the tensile axis under the affine strain of the macroscopic tensile strength "
-            "(assumed, not measured)",
+            + ("(mean field, assumed)" if self.strength_factor == 1.0 else
+               "(mean field) x a strength factor (the measured weakest-link law, "
+               "doc/material.md)"),
             f"bond_style      icedem/beam break {self.break_mode}",
             f"bond_coeff      {bond_type} {g(self.ks)} {g(self.kb)} {g(self.s_mu)} "
             f"{g(self.b_mu)} {g(self.break_threshold)}",
@@ -419,7 +456,7 @@ class MaterialCard:
 
 
 def _check_inputs(Y, nu, rho, tensile_strength, n, A, T, damping, acceleration, safety,
-                  strength_factor):
+                  strength_factor, glen_factor=1.0):
     def pos(name, v):
         if v is None or not (np.isfinite(v) and v > 0):
             raise MaterialError(f"material: {name} must be > 0 (got {v})")
@@ -448,6 +485,7 @@ def _check_inputs(Y, nu, rho, tensile_strength, n, A, T, damping, acceleration, 
     if not (np.isfinite(safety) and 0.0 < safety <= 1.0):
         raise MaterialError(f"material: safety = {safety} must be in (0, 1]")
     pos("strength factor", strength_factor)
+    pos("glen factor", glen_factor)
 
 
 def _linear_calibration(lat, Y, nu, tol):
@@ -472,7 +510,9 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
               tensile_strength: float, n: float = 3.0, A: float | None = None,
               T: float | None = None, damping: float = 0.1, acceleration: float = 1.0,
               safety: float = 0.5, stiffness: str = "auto", tol: float = 1e-3,
-              strength_factor: float = 1.0, periodic: tuple | None = None) -> MaterialCard:
+              strength_factor: float | str = 1.0, periodic: tuple | None = None,
+              calibration_lattice: str | os.PathLike | LatticeGeometry | None = None,
+              glen_factor: float = 1.0) -> MaterialCard:
     """Turn ice properties into ICEDEM parameters for one lattice.
 
     Parameters
@@ -503,19 +543,35 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
         (affine); "auto": linear when periodic, else eq8.
     tol : float
         Relative tolerance of the linear calibration.
-    strength_factor : float
-        Multiplies the mean-field threshold (1 until the lattice's strength is
-        measured).
+    strength_factor : float or "measured"
+        Multiplies the mean-field threshold; "measured": the weakest-link law
+        of the jittered triangular lattice at the lattice's disc count
+        (``measured_strength_factor``, ``STRENGTH_LAW``).
     periodic : (bool, bool), optional
         Override the periodicity inferred from the data file.
+    calibration_lattice : path or LatticeGeometry, optional
+        A sample of the same lattice, periodic in x and y, on which ks and kb
+        are calibrated ("linear") when ``lattice`` itself is not periodic (a
+        bar, a block with free faces): everything else (damping, threshold,
+        creep, time step) still comes from ``lattice``.
+    glen_factor : float
+        The rate factor this lattice family shows with the card, in units of
+        the requested A (measured: a shear creep test); nu0 and RATE are
+        divided by it so that the lattice creeps at A.  1: the calibration of
+        examples/creep is taken to transfer (doc/material.md).
 
     Returns
     -------
     MaterialCard
     """
-    _check_inputs(Y, nu, rho, tensile_strength, n, A, T, damping, acceleration, safety,
-                  strength_factor)
     lat = lattice if isinstance(lattice, LatticeGeometry) else read_lattice(lattice, periodic)
+    if isinstance(strength_factor, str):
+        if strength_factor != "measured":
+            raise MaterialError(f"material: strength_factor = {strength_factor!r}: a number "
+                                "or 'measured'")
+        strength_factor = measured_strength_factor(len(lat.x))
+    _check_inputs(Y, nu, rho, tensile_strength, n, A, T, damping, acceleration, safety,
+                  strength_factor, glen_factor)
     z = lat.coordination()
     if len(lat.pairs) == 0 or np.any(z == 0):
         bad = lat.ids[z == 0]
@@ -523,11 +579,22 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
             f"material: lattice {lat.path} has {len(bad)} unbonded disc(s) (no beam), e.g. "
             f"atom IDs {', '.join(str(int(i)) for i in bad[:5])}: the card needs every disc "
             "in the beam network (remove rattlers or re-make the beams)")
+    cal_lat = lat
+    if calibration_lattice is not None:
+        cal_lat = (calibration_lattice if isinstance(calibration_lattice, LatticeGeometry)
+                   else read_lattice(calibration_lattice))
+        if not cal_lat.fully_periodic:
+            raise MaterialError(f"material: calibration lattice {cal_lat.path} is not periodic "
+                                "in x and y (no beam crosses the box in x or y)")
+        if stiffness == "eq8":
+            raise MaterialError("material: a calibration lattice needs stiffness 'linear' "
+                                "or 'auto', not 'eq8'")
+        stiffness = "linear"
     if stiffness == "auto":
         stiffness = "linear" if lat.fully_periodic else "eq8"
     if stiffness not in ("linear", "eq8"):
         raise MaterialError(f"material: stiffness = {stiffness!r}: use auto, linear or eq8")
-    if stiffness == "linear" and not lat.fully_periodic:
+    if stiffness == "linear" and not cal_lat.fully_periodic:
         raise MaterialError("material: stiffness 'linear' needs a lattice periodic in x and y "
                             "(no beam crosses the box here); use eq8")
     if A is None:
@@ -538,10 +605,12 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
     ks8, kb8 = (float(v) for v in beams_from_moduli(Y, nu, rho_b))
     Ylin = nulin = None
     if stiffness == "linear":
-        cal = _linear_calibration(lat, Y, nu, tol)
+        cal = _linear_calibration(cal_lat, Y, nu, tol)
         ks, kb, Ylin, nulin = cal.ks, cal.kb, cal.Y, cal.nu
         method = (f"the lattice's non-affine linear moduli (icedem.elastic.linear_stiffness, "
                   f"calibrated to {tol:g})")
+        if cal_lat is not lat:
+            method += f" on the periodic sample {cal_lat.path}"
     else:
         ks, kb = ks8, kb8
         method = "Eq. 8 inverted (affine)"
@@ -573,7 +642,7 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
     m = (n - 1.0) / 2.0
     calib = GLEN_CALIBRATION[m]
     A_eff = acceleration * A
-    nu0 = 2.0 * A_eff * mu ** n * E_creep ** m / (calib["c"] * ks ** m)
+    nu0 = 2.0 * A_eff * mu ** n * E_creep ** m / (calib["c"] * glen_factor * ks ** m)
     rate = calib["rate_over_nu0"] * nu0
     C_lat = float(np.max(l0 / R))
     C_new = max(1.0, C_lat)
@@ -584,6 +653,12 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
     dtc = critical_timestep(lat, rho, ks, kb, s_mu, b_mu)
     dt = safety * dtc
     N = int(min(N_CHECK_MAX, max(1, math.floor(RATE_N_DT / (rate * dt))))) if rate > 0 else 1
+    # largest acceleration that keeps RATE N dt <= RATE_N_DT at N = 1
+    acc_max = acceleration * RATE_N_DT / (rate * dt) if rate > 0 else math.inf
+    if rate * N * dt > RATE_N_DT * (1.0 + 1e-9):
+        notes.append(f"RATE N dt = {rate * N * dt:.3g} > {RATE_N_DT:g} even at N = 1: the creep "
+                     f"rate depends on dt (examples/material: A 9 % lower at RATE dt = 0.072 "
+                     f"than at 0.036); use acceleration <= {acc_max:.3g}")
     rmax = float(lat.radius.max())
     cut = max(1.6 * float(l0.max()), 2.0 * C_new * rmax * 1.1)
     if kb == 0.0:
@@ -593,6 +668,7 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
         n=float(n), A=float(A), T=None if T is None else float(T), damping=float(damping),
         acceleration=float(acceleration), safety=float(safety), lattice=lat.path,
         stiffness_method=method, strength_factor=float(strength_factor),
+        glen_factor=float(glen_factor),
         n_discs=len(lat.x), n_beams=len(lat.pairs), area=lat.area(), rho_b=rho_b,
         r_mean=float(lat.radius.mean()), l0_rms=math.sqrt(l0sq), l0_max=float(l0.max()),
         C_lattice=C_lat, max_coordination=int(z.max()), periodic=lat.periodic,
@@ -602,4 +678,5 @@ def make_card(lattice: str | os.PathLike | LatticeGeometry, Y: float, nu: float,
         nu0=float(nu0), C_new=C_new, create_rate=float(rate),
         maxbeams=int(max(z.max(), 6)), check_every=N,
         creep_status=f"{calib['status']} ({calib['source']})", A_effective=float(A_eff),
+        acceleration_max=float(acc_max),
         dt_crit=float(dtc), dt=float(dt), comm_cutoff=float(cut), notes=notes)

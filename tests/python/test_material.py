@@ -278,3 +278,110 @@ run 200
 """
     rc, out = run_lmp(deck, tmp_path)
     assert rc == 0
+
+
+# --------------------------------------------------------------------------- measured corrections
+
+def test_measured_strength_factor(lattice):
+    # by hand: 1 / (S0 (N/N0)^-beta), S0 = 0.520, N0 = 256, beta = 0.078 (studies/material)
+    for N in (64, 256, 1024, 10 ** 5):
+        assert M.measured_strength_factor(N) == pytest.approx(
+            1.0 / (0.520 * (N / 256.0) ** -0.078), rel=1e-14)
+    assert M.measured_strength_factor(256) == pytest.approx(1 / 0.52, rel=1e-14)
+    kw = dict(Y=Y0, nu=NU0, rho=RHO, tensile_strength=SIG_T, A=1e-24, stiffness="eq8")
+    c1 = M.make_card(lattice[1], **kw)
+    cm = M.make_card(lattice[1], strength_factor="measured", **kw)
+    f = M.measured_strength_factor(300)
+    assert cm.strength_factor == pytest.approx(f, rel=1e-14)
+    assert cm.break_threshold == pytest.approx(f * c1.break_threshold, rel=1e-12)
+    # the creep energy scale follows the threshold, so nu0 / E_c (the creep law for m = 1) stays
+    assert cm.E_creep == pytest.approx(f * f * c1.E_creep, rel=1e-12)
+    assert cm.nu0 / cm.E_creep == pytest.approx(c1.nu0 / c1.E_creep, rel=1e-12)
+    assert "weakest-link" in cm.include_text()
+
+
+def test_glen_factor_divides_the_viscous_rates(lattice):
+    kw = dict(Y=Y0, nu=NU0, rho=RHO, tensile_strength=SIG_T, A=1e-24, stiffness="eq8")
+    c1 = M.make_card(lattice[1], **kw).to_dict()
+    c2 = M.make_card(lattice[1], glen_factor=1.384, **kw).to_dict()
+    for k in ("nu0", "create_rate"):
+        assert c2[k] == pytest.approx(c1[k] / 1.384, rel=1e-12)
+    changed = {k for k in c1 if c1[k] != c2[k]}
+    assert changed <= {"nu0", "create_rate", "glen_factor", "check_every", "acceleration_max"}
+
+
+def test_rate_dt_limit_and_acceleration_max(lattice):
+    kw = dict(Y=Y0, nu=NU0, rho=RHO, tensile_strength=SIG_T, T=263.15, stiffness="eq8")
+    c = M.make_card(lattice[1], acceleration=1.0, **kw)
+    # at acceleration_max the re-creation probability per step is exactly RATE dt = 0.02
+    cm = M.make_card(lattice[1], acceleration=c.acceleration_max, **kw)
+    assert cm.create_rate * cm.dt == pytest.approx(0.02, rel=1e-9)
+    assert cm.check_every == 1 and not any("RATE N dt" in n for n in cm.notes)
+    cx = M.make_card(lattice[1], acceleration=3.0 * c.acceleration_max, **kw)
+    assert cx.check_every == 1 and any("RATE N dt = 0.06 > 0.02" in n for n in cx.notes)
+
+
+def test_calibration_lattice(lattice, card, tmp_path):
+    """A bar cut from the periodic lattice (free faces) takes ks, kb calibrated on the
+    periodic lattice; everything else from the bar."""
+    from icedem.scene import write_data as scene_write
+    lat, path = lattice
+    x, r, pairs, box = E.open_in_y(lat)
+    assert len(pairs) < len(lat.pairs) and box[2] < lat.box[2]
+    scene_write(tmp_path / "data.bar", x, r, pairs, box, density=RHO, extra_special=40,
+                periodic=(True, False), max_overlap=0.02)
+    kw = dict(Y=Y0, nu=NU0, rho=RHO, tensile_strength=SIG_T, T=263.15)
+    b = M.make_card(tmp_path / "data.bar", calibration_lattice=path, **kw)
+    assert b.periodic == (True, False) and b.n_beams == len(pairs)
+    assert b.ks == card.ks and b.kb == card.kb
+    assert "on the periodic sample" in b.stiffness_method
+    assert M.make_card(tmp_path / "data.bar", **kw).stiffness_method.startswith("Eq. 8")
+    with pytest.raises(M.MaterialError, match="not periodic in x and y"):
+        M.make_card(path, calibration_lattice=tmp_path / "data.bar", **kw)
+
+
+@pytest.mark.parametrize("kw, msg", [
+    (dict(strength_factor="mean"), r"a number or 'measured'"),
+    (dict(strength_factor=-1.0), r"strength factor must be > 0"),
+    (dict(glen_factor=0.0), r"glen factor must be > 0"),
+])
+def test_bad_correction_inputs(lattice, kw, msg):
+    with pytest.raises(M.MaterialError, match=msg):
+        M.make_card(lattice[1], Y=Y0, nu=NU0, rho=RHO, tensile_strength=SIG_T, A=1e-24,
+                    stiffness="eq8", **kw)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--nu", "0.34"], "1/3"),
+    (["--tensile-strength", "-1e6"], "tensile strength must be > 0"),
+    (["--A", "0"], "Glen's A must be > 0"),
+    (["--A", "-1e-24"], "Glen's A must be > 0"),
+    (["--unbonded"], "unbonded disc"),
+])
+def test_cli_bad_inputs_give_one_line(lattice, tmp_path, capsys, args, words):
+    """The bad inputs issue 14 lists each give one clear line on the CLI and exit code 2."""
+    path = str(lattice[1])
+    if args == ["--unbonded"]:
+        x = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, 0.87], [5.0, 5.0]])
+        path = str(write_data(tmp_path / "d.lat", x, np.full(4, 0.5),
+                              bonds=[(1, 2), (2, 3), (1, 3)]))
+        args = []
+    base = {"--Y": "9e9", "--nu": "0.3", "--tensile-strength": "1e6", "--A": "1e-24"}
+    for k, v in zip(args[::2], args[1::2]):
+        base[k] = v
+    argv = ["material", path, "-o", str(tmp_path / "m.in")]
+    argv += [f"{k}={v}" for k, v in base.items()]      # "=": a negative value is not an option
+    rc = cli_main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2 and words in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_cli_measured_strength_factor(lattice, tmp_path, capsys):
+    rc = cli_main(["material", str(lattice[1]), "--Y", "9e9", "--nu", "0.3", "--stiffness",
+                   "eq8", "--tensile-strength", "1e6", "--A", "1e-24", "--strength-factor",
+                   "measured", "--glen-factor", "1.384", "-o", str(tmp_path / "m.in"),
+                   "--json", str(tmp_path / "c.json")])
+    import json
+    d = json.loads((tmp_path / "c.json").read_text())
+    assert rc == 0 and d["strength_factor"] == pytest.approx(M.measured_strength_factor(300))
+    assert d["glen_factor"] == 1.384
