@@ -1,0 +1,104 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The material card holds at two resolutions and two time steps (issue 14, item 2).
+
+Runs the three tests of examples/material (make_material.py: moduli, bar in
+tension, shear creep at three rates) on the sample at resolutions d and d/2 and
+at 0.5 and 0.25 of the critical time step, plus the strength law's seeds and a
+third resolution, and writes results.json (every number) and the table.
+
+    python proof.py            # ~10 min on one core of a busy 2-core machine
+    python proof.py --report   # the table from results.json, no runs
+"""
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "examples" / "material"))
+import make_material as mm  # noqa: E402
+
+OUT = HERE / "runs"
+# Earlier runs of this script's tests on 17 Dec 2026 (same lattices; printed numbers),
+# kept because the final cards differ from them:
+# 1. strength_factor 1 (the mean-field threshold): the bar's peak stress / sigma_t by seed,
+#    "d_L2" = spacing d on a sample twice as wide and high (1024 discs: the same lattice
+#    as d2 seed 1 scaled by 2, the same strength: the model is scale-free), "d_half_rate"
+#    = seed 1 at half the strain rate;
+# 2. acceleration 1e5 with strength_factor 1 (RATE dt = 0.019 at d, 0.0097 at d2) and with
+#    the measured strength factor (RATE dt = 0.072 at d s0.5, 0.036 at d s0.25 and d2 s0.5,
+#    0.018 at d2 s0.25): A / A_in and n from the three shear rates of TAUS = 0.08, 0.125,
+#    0.2 MPa (8 x the elastic strain).
+EXPLORATION = {
+    "strength_sf1": {"d_seed1": 0.5181, "d_seed2": 0.4243, "d_seed3": 0.5764, "d_seed4": 0.5618,
+                     "d2_seed1": 0.4361, "d2_seed2": 0.4304, "d2_seed3": 0.5337,
+                     "d1.5_seed1": 0.5151, "d_L2_seed1": 0.4360, "d_seed1_half_rate": 0.5245},
+    "glen_acc1e5": {"sf1_d_s0.5": {"A_ratio": 1.384, "n": 3.109, "n_err": 0.086, "RATE_dt": 0.019},
+                    "sf1_d2_s0.5": {"A_ratio": 1.453, "n": 3.036, "n_err": 0.037, "RATE_dt": 0.0097},
+                    "sfm_d_s0.5": {"A_ratio": 1.021, "n": 2.991, "n_err": 0.077, "RATE_dt": 0.072},
+                    "sfm_d_s0.25": {"A_ratio": 1.110, "n": 2.956, "RATE_dt": 0.036},
+                    "sfm_d2_s0.5": {"A_ratio": 1.260, "n": 2.988, "RATE_dt": 0.036}},
+}
+RESULTS = HERE / "results.json"
+
+
+def run():
+    res = {"ice": mm.ICE, "sample": mm.SAMPLE, "exploration": EXPLORATION,
+           "glen_factor": mm.GLEN_FACTOR, "taus": list(mm.TAUS), "erate": mm.ERATE,
+           "date": time.strftime("%Y-%m-%d"), "cases": {}, "strength_seeds": {}}
+    for r in ("d", "d2"):
+        info = mm.write(r, OUT)
+        for s in mm.SAFETIES:
+            t0 = time.time()
+            case = {"discs": info["discs"], "beams": info["beams"],
+                    "mean_diameter": info["mean_diameter"],
+                    "card": {k: info["cards"][f"{s:g}"]["periodic"][k] for k in
+                             ("ks", "kb", "dt", "dt_crit", "strength_factor", "nu0",
+                              "create_rate", "check_every", "A_effective", "break_threshold")},
+                    "moduli": mm.moduli(r, s, OUT, info),
+                    "tension": mm.tension(r, s, OUT, info),
+                    "shear": mm.shear(r, s, OUT, info)}
+            case["wall_s"] = time.time() - t0
+            res["cases"][f"{r}_s{s:g}"] = case
+            print(f"{r} s={s:g}: {json.dumps({k: case[k] for k in ('moduli', 'tension')})} "
+                  f"n = {case['shear']['n']:.3f} A/A_in = "
+                  f"{case['shear']['A'] / case['shear']['A_input']:.4f}", flush=True)
+            RESULTS.write_text(json.dumps(res, indent=1) + "\n")
+    for r, seed in (("d", 2), ("d", 3), ("d", 4), ("d2", 2), ("d2", 3), ("d1.5", None)):
+        info = mm.write(r, OUT, safeties=(0.5,), seed=seed)
+        t = mm.tension(info["tag"], 0.5, OUT, info)
+        t["discs"], t["strength_factor"] = info["discs"], info["cards"]["0.5"]["bar"]["strength_factor"]
+        res["strength_seeds"][info["tag"]] = t
+        print(info["tag"], t, flush=True)
+    RESULTS.write_text(json.dumps(res, indent=1) + "\n")
+    return res
+
+
+def report(res):
+    sig = res["ice"]["tensile_strength"]
+    print("| case | discs | dt (s) | Y err | nu err | bar strength / sigma_t | n | A / A_in |")
+    print("|---|---|---|---|---|---|---|---|")
+    for k, c in res["cases"].items():
+        m, t, s = c["moduli"], c["tension"], c["shear"]
+        print(f"| {k} | {c['discs']} | {c['card']['dt']:.3g} | {m['Y'] / res['ice']['Y'] - 1:+.2%} | "
+              f"{m['nu'] - res['ice']['nu']:+.4f} | {t['strength'] / sig:.3f} | "
+              f"{s['n']:.2f} ± {s['n_err']:.2f} | {s['A'] / s['A_input']:.3f} ± "
+              f"{s['A_err_rel']:.3f} |")
+    print()
+    for k, t in res.get("strength_seeds", {}).items():
+        print(f"strength {k}: {t['strength'] / sig:.3f} (discs {t['discs']}, s_f "
+              f"{t['strength_factor']:.3f})")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--report", action="store_true")
+    a = ap.parse_args()
+    res = json.loads(RESULTS.read_text()) if a.report else run()
+    report(res)
+
+
+if __name__ == "__main__":
+    main()
