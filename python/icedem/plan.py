@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from .io import LoopTime
 
 __all__ = ["Plan", "PlanError", "make_plan", "measure_rate", "time_run", "BENCH_RATE", "SCENE_FACTOR",
-           "EFFICIENCY", "ACCURACY", "lattice_density"]
+           "EFFICIENCY", "ACCURACY", "lattice_density", "strength_accuracy"]
 
 # disc-steps per second per core of a bare beam lattice: bench/in.icedem on the 2-core
 # development VM, 40 000 discs, 1000 steps, 1 rank: 4.90 s (doc/benchmarks.md, 17 Dec 2026),
@@ -46,20 +46,44 @@ EFFICIENCY = {1: 1.0, 2: 0.92}
 EFFICIENCY_MORE = 0.92
 # what the resolution gives, as measured (doc/material.md, doc/accuracy.md)
 ACCURACY = {
-    "moduli": "card on its own lattice: Y, nu within 1e-4 (linear calibration, periodic "
-              "lattice); the same card on another lattice seed: Y -10.5 % / +6.3 % "
-              "(tests/python/test_material.py); Eq. 8 alone (non-periodic): 8-22 % softer "
-              "(doc/moduli.md)",
-    "strength": "break threshold from the affine mean field (strength_factor 1): the "
-                "lattice's tensile strength is not yet measured against it at two "
-                "resolutions (issue 14, item 2, open)",
-    "glen": "A from the m = 1 calibration of studies/creep-glen (10 lattice seeds, sd 8 %, "
-            "standard error 2.5 %); n = 3.01 +- 0.04 there; the dependence on resolution is "
-            "not yet measured (issue 14, item 2, open)",
-    "time step": "quasi-static moduli do not depend on it (4e-8 between 0.05 and 0.9 of the "
-                 "critical step); oscillation frequencies run fast by h^2/24: +0.7 % at 0.2, "
-                 "+4.7 % at 0.5 of the critical step (doc/accuracy.md)",
+    "moduli": "card on its own lattice: Y within 0.04 %, nu within 1e-4 at d and d/2 and "
+              "0.5 or 0.25 of the critical step (examples/material, periodic jittered "
+              "triangular lattice, linear calibration); the same card on another lattice "
+              "seed: Y -10.5 % / +6.3 % (300 discs, tests/python/test_material.py); Eq. 8 "
+              "alone (non-periodic lattice): 8-22 % softer (doc/moduli.md)",
+    "glen": "n = 3.00-3.13 (+- 0.06-0.16) at d and d/2, 0.5 and 0.25 of the critical step; "
+            "A within 10 % of the card's (0.91-1.03) with the glen factor 1.384 of that "
+            "lattice (examples/material), 1.38-1.45 x without it; examples/creep's "
+            "calibration: 10 seeds, sd 8 %",
+    "time step": "quasi-static moduli and the bar's strength do not depend on it (0.2 % "
+                 "between 0.5 and 0.25); oscillation frequencies run fast by h^2/24: +0.7 % "
+                 "at 0.2, +4.7 % at 0.5 of the critical step (doc/accuracy.md); creep needs "
+                 "RATE dt <= 0.02 (the card's acceleration_max)",
 }
+
+
+def strength_accuracy(n_discs: int) -> str:
+    """The plan's strength line: the measured weakest-link law at n_discs.
+
+    Parameters
+    ----------
+    n_discs : int
+        Discs of the planned body.
+
+    Returns
+    -------
+    str
+        S(N) of ``icedem.material.STRENGTH_LAW`` and the strength factor that
+        corrects it, with the measured scatter.
+    """
+    from . import material
+    L = material.STRENGTH_LAW
+    S = L["S0"] * (n_discs / L["N0"]) ** (-L["beta"])
+    extra = " (extrapolated: measured at 256-1024 discs)" if not 200 <= n_discs <= 1100 else ""
+    return (f"a uniformly pulled body of {n_discs} discs breaks at {S:.3f} of the mean-field "
+            f"threshold{extra}: strength_factor 'measured' = {1 / S:.3f} corrects it; one "
+            "sample scatters by 13 % (seeds), the law holds within 6 % at d, d/2 and a third "
+            "resolution (examples/material)")
 
 
 class PlanError(ValueError):
@@ -278,4 +302,5 @@ def make_plan(width: float, height: float, diameter: float, time: float, cores: 
                 n_beams=int(round(n * beams_per_disc)), dt_crit=card.dt_crit, dt=card.dt,
                 steps=steps, disc_steps=float(n) * steps, rate_per_core=r, rate_source=src,
                 scene_factor=SCENE_FACTOR[scene], efficiency=eff, wall_s=wall,
-                card={k: getattr(card, k) for k in keep}, accuracy=dict(ACCURACY))
+                card={k: getattr(card, k) for k in keep},
+                accuracy={**ACCURACY, "strength": strength_accuracy(n)})

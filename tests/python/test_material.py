@@ -207,8 +207,10 @@ def test_acceleration_scales_viscous_rates_only(lattice):
         assert c2[k] == pytest.approx(50.0 * c1[k], rel=1e-12)
     assert c2["acceleration"] == 50.0
     # the check interval follows the rate (RATE N dt <= 0.02); everything else is unchanged
+    assert c2["acceleration_max"] == pytest.approx(c1["acceleration_max"], rel=1e-12)
     changed = {k for k in c1 if c1[k] != c2[k]}
-    assert changed <= {"nu0", "create_rate", "A_effective", "acceleration", "check_every"}
+    assert changed <= {"nu0", "create_rate", "A_effective", "acceleration", "check_every",
+                       "acceleration_max"}
 
 
 def test_include_file(card, tmp_path):

@@ -91,3 +91,19 @@ def test_predicted_wall_time_against_three_real_runs(tmp_path):
         ratios.append((t.atoms * t.steps / rate) / t.seconds)
     assert all(0.5 < q < 2.0 for q in ratios), ratios
     assert np.std(np.log(ratios)) < 0.4
+
+
+def test_plan_prints_the_measured_strength_law():
+    """The plan's strength line is the weakest-link law of examples/material at the
+    plan's disc count (S(N) = 0.520 (N/256)^-0.078), and the other lines carry the
+    measured moduli and Glen numbers."""
+    from icedem import material
+    p = plan.make_plan(16, 13.9, 1.0, 1.0)
+    S = 0.520 * (p.n_discs / 256) ** -0.078
+    assert f"{S:.3f} of the mean-field" in p.accuracy["strength"]
+    assert f"{material.measured_strength_factor(p.n_discs):.3f}" in p.accuracy["strength"]
+    assert "extrapolated" not in p.accuracy["strength"]
+    big = plan.make_plan(600, 120, 4, 1.0)
+    assert "extrapolated" in big.accuracy["strength"]
+    assert "0.04 %" in p.accuracy["moduli"] and "glen factor" in p.accuracy["glen"]
+    assert "strength" in p.summary()
