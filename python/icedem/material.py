@@ -415,7 +415,7 @@ class MaterialCard:
             f"# break stress threshold = {g(self.strength_factor)} x tensile strength x ks / "
             "(Y <l0^2>): the fibre stress of a beam along",
             "# the tensile axis under the affine strain of the macroscopic tensile strength "
-            + ("(mean field, assumed)" if self.strength_factor == 1.0 else
+            + ("(assumed, not measured)" if self.strength_factor == 1.0 else
                "(mean field) x a strength factor (the measured weakest-link law, "
                "doc/material.md)"),
             f"bond_style      icedem/beam break {self.break_mode}",
