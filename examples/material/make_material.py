@@ -15,6 +15,7 @@ the nearest distance).  For each resolution it writes to output/<res>/
 
     python make_material.py                  # both resolutions, S = 0.5 and 0.25
     python make_material.py --res d --strength-factor 1
+    python make_material.py --res d1.5       # the third resolution (spacing 0.67 m)
 """
 
 import argparse
@@ -71,7 +72,8 @@ def write(res, out=HERE / "output", safeties=SAFETIES, strength_factor=STRENGTH_
     x, r, pairs, box = E.open_in_y(lat)
     write_data(d / "data.bar", x, r, pairs, box, density=ice["rho"], title="ICEDEM bar",
                extra_bonds=2, extra_special=40, periodic=(True, False))
-    info = {"res": res, "tag": name, "seed": seed, "size": size, "sample": sample, "discs": len(lat.x), "beams": int(len(lat.pairs)),
+    info = {"res": res, "tag": name, "seed": seed, "size": size, "sample": sample,
+            "discs": len(lat.x), "beams": int(len(lat.pairs)),
             "bar_beams": int(len(pairs)), "mean_diameter": float(2 * lat.radius.mean()),
             "Lx": lat.box[1] - lat.box[0], "H": lat.box[3] - lat.box[2], "cards": {}}
     for s in safeties:
@@ -88,7 +90,7 @@ def write(res, out=HERE / "output", safeties=SAFETIES, strength_factor=STRENGTH_
 
 
 # --------------------------------------------------------------------------- the three tests
-# Loading: tension at ERATE (the bar fails after about 0.25 s, 50 times the P-wave transit
+# Loading: tension at ERATE (the bar fails after about 0.5 s, 120 times the P-wave transit
 # of the sample); shear at the rates that give TAUS (Pa) with the card's A_eff, each to
 # GMAX_EL times the elastic shear strain tau/mu, the steady stress the mean of the second half.
 ERATE = 2.4e-4

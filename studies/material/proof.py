@@ -73,6 +73,26 @@ def run():
         res["strength_seeds"][info["tag"]] = t
         print(info["tag"], t, flush=True)
     RESULTS.write_text(json.dumps(res, indent=1) + "\n")
+    glen_seeds(res)
+    return res
+
+
+GLEN_SEEDS = (("d", 2), ("d", 3), ("d2", 2))
+
+
+def glen_seeds(res):
+    """The shear test at other lattice seeds (safety 0.5): the seed scatter of A."""
+    res.setdefault("glen_seeds", {})
+    for r, seed in GLEN_SEEDS:
+        info = mm.write(r, OUT, safeties=(0.5,), seed=seed)
+        g = mm.shear(info["tag"], 0.5, OUT, info)
+        res["glen_seeds"][info["tag"]] = {"n": g["n"], "n_err": g["n_err"],
+                                          "A_ratio": g["A"] / g["A_input"],
+                                          "A_err_rel": g["A_err_rel"],
+                                          "brittle": sum(v["brittle"] for v in g["levels"]),
+                                          "loop_s": sum(v["loop_s"] for v in g["levels"])}
+        print(info["tag"], res["glen_seeds"][info["tag"]], flush=True)
+        RESULTS.write_text(json.dumps(res, indent=1) + "\n")
     return res
 
 
@@ -90,13 +110,21 @@ def report(res):
     for k, t in res.get("strength_seeds", {}).items():
         print(f"strength {k}: {t['strength'] / sig:.3f} (discs {t['discs']}, s_f "
               f"{t['strength_factor']:.3f})")
+    for k, g in res.get("glen_seeds", {}).items():
+        print(f"glen {k}: n = {g['n']:.2f} +- {g['n_err']:.2f}, A / A_in = {g['A_ratio']:.3f} "
+              f"+- {g['A_err_rel']:.3f}")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--report", action="store_true")
+    ap.add_argument("--glen-seeds", action="store_true",
+                    help="only the shear test at other seeds, added to results.json")
     a = ap.parse_args()
-    res = json.loads(RESULTS.read_text()) if a.report else run()
+    if a.glen_seeds:
+        res = glen_seeds(json.loads(RESULTS.read_text()))
+    else:
+        res = json.loads(RESULTS.read_text()) if a.report else run()
     report(res)
 
 

@@ -83,10 +83,12 @@ def test_predicted_wall_time_against_three_real_runs(tmp_path):
     (other sizes and lengths) within a factor 2 (the bound is loose for a
     shared machine: under a load of 5-7 on 2 cores the runs took 1.6-2.4x
     the prediction; a plan that counted discs or steps wrong would be off
-    by far more)."""
-    rate = plan.measure_rate(n_side=50, steps=500, workdir=tmp_path / "cal")
+    by far more).  The rate is measured again just before each run: on the shared
+    machine the load changes within seconds (one calibration for all three once
+    gave 0.46, 0.96, 0.49)."""
     ratios = []
     for n_side, steps in ((35, 1000), (70, 250), (50, 800)):
+        rate = plan.measure_rate(n_side=50, steps=500, workdir=tmp_path / f"cal{n_side}")
         t = plan.time_run(n_side=n_side, steps=steps, workdir=tmp_path / f"r{n_side}")
         ratios.append((t.atoms * t.steps / rate) / t.seconds)
     assert all(0.5 < q < 2.0 for q in ratios), ratios
