@@ -74,6 +74,7 @@ def run():
         print(info["tag"], t, flush=True)
     RESULTS.write_text(json.dumps(res, indent=1) + "\n")
     glen_seeds(res)
+    glen_nu(res)
     return res
 
 
@@ -110,9 +111,30 @@ def report(res):
     for k, t in res.get("strength_seeds", {}).items():
         print(f"strength {k}: {t['strength'] / sig:.3f} (discs {t['discs']}, s_f "
               f"{t['strength_factor']:.3f})")
+    for k, g in res.get("glen_nu", {}).items():
+        print(f"glen factor at nu = {k} (kb/ks {g['kb_over_ks']:.3f}): A / A_in = "
+              f"{g['A_ratio']:.3f} +- {g['A_err_rel']:.3f}, n = {g['n']:.2f} +- {g['n_err']:.2f}")
     for k, g in res.get("glen_seeds", {}).items():
         print(f"glen {k}: n = {g['n']:.2f} +- {g['n_err']:.2f}, A / A_in = {g['A_ratio']:.3f} "
               f"+- {g['A_err_rel']:.3f}")
+
+
+def glen_nu(res, nus=(0.2,)):
+    """The glen factor at other Poisson ratios (d, safety 0.5, glen_factor 1): does
+    examples/creep's c_1 depend on kb/ks?"""
+    res.setdefault("glen_nu", {})
+    for nu in nus:
+        ice = dict(mm.ICE, nu=nu)
+        info = mm.write("d", OUT / f"nu{nu:g}", safeties=(0.5,), glen_factor=1.0, ice=ice)
+        g = mm.shear("d", 0.5, OUT / f"nu{nu:g}", info)
+        c = info["cards"]["0.5"]["periodic"]
+        res["glen_nu"][f"{nu:g}"] = {"n": g["n"], "n_err": g["n_err"],
+                                     "A_ratio": g["A"] / g["A_input"],
+                                     "A_err_rel": g["A_err_rel"], "kb_over_ks": c["kb"] / c["ks"],
+                                     "brittle": sum(v["brittle"] for v in g["levels"])}
+        print(f"nu {nu:g}", res["glen_nu"][f"{nu:g}"], flush=True)
+        RESULTS.write_text(json.dumps(res, indent=1) + "\n")
+    return res
 
 
 def main():
@@ -120,9 +142,13 @@ def main():
     ap.add_argument("--report", action="store_true")
     ap.add_argument("--glen-seeds", action="store_true",
                     help="only the shear test at other seeds, added to results.json")
+    ap.add_argument("--glen-nu", action="store_true",
+                    help="only the glen factor at nu = 0.2 (glen_factor 1), added to results.json")
     a = ap.parse_args()
     if a.glen_seeds:
         res = glen_seeds(json.loads(RESULTS.read_text()))
+    elif a.glen_nu:
+        res = glen_nu(json.loads(RESULTS.read_text()))
     else:
         res = json.loads(RESULTS.read_text()) if a.report else run()
     report(res)
