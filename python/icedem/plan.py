@@ -53,7 +53,8 @@ ACCURACY = {
               "alone (non-periodic lattice): 8-22 % softer (doc/moduli.md)",
     "glen": "n = 3.00-3.13 (+- 0.06-0.16) at d and d/2, 0.5 and 0.25 of the critical step; "
             "A within 10 % of the card's (0.91-1.03) with the glen factor 1.384 of that "
-            "lattice (examples/material), 1.38-1.45 x without it; lattice seeds scatter "
+            "lattice (examples/material), 1.35-1.45 x without it (also in examples/creep's "
+            "block with the card's settings); lattice seeds scatter "
             "A by 7 % at 256 discs (one of three at +11 %), 1 % at 1024",
     "time step": "quasi-static moduli and the bar's strength do not depend on it (0.2 % "
                  "between 0.5 and 0.25); oscillation frequencies run fast by h^2/24: +0.7 % "

@@ -6,7 +6,7 @@ tension, shear creep at three rates) on the sample at resolutions d and d/2 and
 at 0.5 and 0.25 of the critical time step, plus the strength law's seeds and a
 third resolution, and writes results.json (every number) and the table.
 
-    python proof.py            # ~10 min on one core of a busy 2-core machine
+    python proof.py            # ~25 min on one core of a busy 2-core machine
     python proof.py --report   # the table from results.json, no runs
 """
 
@@ -18,6 +18,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "examples" / "material"))
+sys.path.insert(0, str(HERE.parents[1] / "examples" / "creep"))
 import make_material as mm  # noqa: E402
 
 OUT = HERE / "runs"
@@ -75,6 +76,7 @@ def run():
     RESULTS.write_text(json.dumps(res, indent=1) + "\n")
     glen_seeds(res)
     glen_nu(res)
+    glen_block(res)
     return res
 
 
@@ -114,6 +116,10 @@ def report(res):
     for k, g in res.get("glen_nu", {}).items():
         print(f"glen factor at nu = {k} (kb/ks {g['kb_over_ks']:.3f}): A / A_in = "
               f"{g['A_ratio']:.3f} +- {g['A_err_rel']:.3f}, n = {g['n']:.2f} +- {g['n_err']:.2f}")
+    if "glen_block" in res:
+        g = res["glen_block"]
+        print(f"card in examples/creep's block (glen_factor {g['glen_factor']:g}): A / A_in = "
+              f"{g['A_ratio']:.3f} +- {g['A_err_rel']:.3f}, n = {g['n']:.2f} +- {g['n_err']:.2f}")
     for k, g in res.get("glen_seeds", {}).items():
         print(f"glen {k}: n = {g['n']:.2f} +- {g['n_err']:.2f}, A / A_in = {g['A_ratio']:.3f} "
               f"+- {g['A_err_rel']:.3f}")
@@ -137,6 +143,66 @@ def glen_nu(res, nus=(0.2,)):
     return res
 
 
+def glen_block(res, taus=mm.TAUS, gmax_el=mm.GMAX_EL, glen_factor=1.0):
+    """The card in examples/creep's own scene: the 24 x 16 block (spacing 1 m, periodic in
+    x, rotating frozen floor row, platen under a constant shear stress; creeplib), ks, kb
+    calibrated on a periodic sample of the same lattice family, glen_factor 1; the interior
+    rate (creeplib.layer_rates, second half of the run).  Is the glen factor a property of
+    the periodic shear test?"""
+    import numpy as np
+    from creeplib import (Params, a_fixed_n, creep_deck, glen_fit, layer_rates, make_lattice,
+                          read_rows)
+    from creeplib import write_data as write_block
+
+    from icedem.elastic import jittered_periodic_lattice, write_lattice_data
+    from icedem.io import read_log
+    from icedem.material import make_card
+    from icedem.runtime import run_deck
+
+    d = OUT / "block"
+    d.mkdir(parents=True, exist_ok=True)
+    p = Params(nx=24, ny=16, seed=1, bed_rotate=True, ramp=0.05)
+    lat = make_lattice(p)
+    write_block(d / "data.lat", lat)
+    write_lattice_data(d / "data.periodic", jittered_periodic_lattice(24, 16, seed=1),
+                       density=mm.ICE["rho"])
+    card = make_card(d / "data.lat", calibration_lattice=d / "data.periodic",
+                     strength_factor="measured", glen_factor=glen_factor, **mm.ICE)
+    card.write_include(d / "material.in")
+    mu = card.Y / (2.0 * (1.0 + card.nu))
+    out = []
+    for tau0 in taus:
+        rate0 = 2.0 * card.A_effective * tau0 ** 3
+        steps = int(round(gmax_el * tau0 / mu / rate0 / card.dt))
+        deck = creep_deck(p, lat, tau0, steps, thermo_every=1000, gmax=1.0, rows_every=100)
+        a = deck.index("set group all density/disc")
+        deck = deck[:a] + deck[deck.index("\n", a) + 1:]
+        a, b = deck.index("pair_style icedem/contact"), deck.index("timestep ")
+        deck = deck[:a] + "include material.in\n" + deck[deck.index("\n", b) + 1:]
+        a = deck.index("fix creep all icedem/creep")
+        deck = deck[:a] + deck[deck.index("\n", a) + 1:]
+        deck = deck.replace("f_creep[", "f_icedem_creep[")
+        r = run_deck(deck, d, name=f"in.block_tau{tau0:g}", log=f"log.block_tau{tau0:g}")
+        steps_r, X = read_rows(d / "rows.dat")
+        t = steps_r * card.dt
+        lr = layer_rates(t, X, 0.5 * t[-1])
+        th = read_log(d / f"log.block_tau{tau0:g}").last()
+        out.append({"tau": tau0, "rate": lr["interior"], "rate_err": lr["interior_err"],
+                    "whole": lr["whole"], "brittle": int(th["v_brittle"][-1]),
+                    "loop_s": read_log(r.output).loop_time})
+        print("block", out[-1], flush=True)
+    tau = np.array([v["tau"] for v in out])
+    rate = np.array([v["rate"] for v in out])
+    err = np.array([v["rate_err"] for v in out])
+    fit, a3 = glen_fit(tau, rate, err), a_fixed_n(tau, rate, err, 3.0)
+    res["glen_block"] = {"levels": out, "n": fit["n"], "n_err": fit["n_err"],
+                         "A_ratio": a3["A"] / card.A_effective, "A_err_rel": a3["A_err_rel"],
+                         "glen_factor": glen_factor, "discs": card.n_discs}
+    print("block", {k: v for k, v in res["glen_block"].items() if k != "levels"}, flush=True)
+    RESULTS.write_text(json.dumps(res, indent=1) + "\n")
+    return res
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--report", action="store_true")
@@ -144,11 +210,15 @@ def main():
                     help="only the shear test at other seeds, added to results.json")
     ap.add_argument("--glen-nu", action="store_true",
                     help="only the glen factor at nu = 0.2 (glen_factor 1), added to results.json")
+    ap.add_argument("--glen-block", action="store_true",
+                    help="only the card in examples/creep's block (glen_factor 1)")
     a = ap.parse_args()
     if a.glen_seeds:
         res = glen_seeds(json.loads(RESULTS.read_text()))
     elif a.glen_nu:
         res = glen_nu(json.loads(RESULTS.read_text()))
+    elif a.glen_block:
+        res = glen_block(json.loads(RESULTS.read_text()))
     else:
         res = json.loads(RESULTS.read_text()) if a.report else run()
     report(res)
