@@ -76,6 +76,7 @@ def run():
     RESULTS.write_text(json.dumps(res, indent=1) + "\n")
     glen_seeds(res)
     glen_nu(res)
+    glen_damping(res)
     glen_block(res)
     return res
 
@@ -113,9 +114,11 @@ def report(res):
     for k, t in res.get("strength_seeds", {}).items():
         print(f"strength {k}: {t['strength'] / sig:.3f} (discs {t['discs']}, s_f "
               f"{t['strength_factor']:.3f})")
-    for k, g in res.get("glen_nu", {}).items():
-        print(f"glen factor at nu = {k} (kb/ks {g['kb_over_ks']:.3f}): A / A_in = "
-              f"{g['A_ratio']:.3f} +- {g['A_err_rel']:.3f}, n = {g['n']:.2f} +- {g['n_err']:.2f}")
+    for key in ("glen_nu", "glen_damping"):
+        for k, g in res.get(key, {}).items():
+            print(f"glen factor at {key[5:]} = {k} (kb/ks {g['kb_over_ks']:.3f}): A / A_in = "
+                  f"{g['A_ratio']:.3f} +- {g['A_err_rel']:.3f}, n = {g['n']:.2f} +- "
+                  f"{g['n_err']:.2f}")
     if "glen_block" in res:
         g = res["glen_block"]
         print(f"card in examples/creep's block (glen_factor {g['glen_factor']:g}): A / A_in = "
@@ -125,22 +128,32 @@ def report(res):
               f"+- {g['A_err_rel']:.3f}")
 
 
-def glen_nu(res, nus=(0.2,)):
-    """The glen factor at other Poisson ratios (d, safety 0.5, glen_factor 1): does
-    examples/creep's c_1 depend on kb/ks?"""
-    res.setdefault("glen_nu", {})
-    for nu in nus:
-        ice = dict(mm.ICE, nu=nu)
-        info = mm.write("d", OUT / f"nu{nu:g}", safeties=(0.5,), glen_factor=1.0, ice=ice)
-        g = mm.shear("d", 0.5, OUT / f"nu{nu:g}", info)
-        c = info["cards"]["0.5"]["periodic"]
-        res["glen_nu"][f"{nu:g}"] = {"n": g["n"], "n_err": g["n_err"],
-                                     "A_ratio": g["A"] / g["A_input"],
-                                     "A_err_rel": g["A_err_rel"], "kb_over_ks": c["kb"] / c["ks"],
-                                     "brittle": sum(v["brittle"] for v in g["levels"])}
-        print(f"nu {nu:g}", res["glen_nu"][f"{nu:g}"], flush=True)
-        RESULTS.write_text(json.dumps(res, indent=1) + "\n")
+def glen_variant(res, key, name, **change):
+    """The shear test at d, safety 0.5, glen_factor 1 with other ice inputs (change):
+    which of the card's settings make c_1 of examples/creep not transfer?"""
+    res.setdefault(key, {})
+    ice = dict(mm.ICE, **change)
+    out = OUT / f"{key}_{name}"
+    info = mm.write("d", out, safeties=(0.5,), glen_factor=1.0, ice=ice)
+    g = mm.shear("d", 0.5, out, info)
+    c = info["cards"]["0.5"]["periodic"]
+    res[key][name] = {"n": g["n"], "n_err": g["n_err"], "A_ratio": g["A"] / g["A_input"],
+                      "A_err_rel": g["A_err_rel"], "kb_over_ks": c["kb"] / c["ks"],
+                      "brittle": sum(v["brittle"] for v in g["levels"]), **change}
+    print(key, name, res[key][name], flush=True)
+    RESULTS.write_text(json.dumps(res, indent=1) + "\n")
     return res
+
+
+def glen_nu(res):
+    """The glen factor at nu = 0.2: does examples/creep's c_1 depend on kb/ks?"""
+    return glen_variant(res, "glen_nu", "0.2", nu=0.2)
+
+
+def glen_damping(res):
+    """The glen factor at damping 0.5 of critical (examples/creep's s_mu = 6 is about
+    half the critical value)."""
+    return glen_variant(res, "glen_damping", "0.5", damping=0.5)
 
 
 def glen_block(res, taus=mm.TAUS, gmax_el=mm.GMAX_EL, glen_factor=1.0):
@@ -210,6 +223,8 @@ def main():
                     help="only the shear test at other seeds, added to results.json")
     ap.add_argument("--glen-nu", action="store_true",
                     help="only the glen factor at nu = 0.2 (glen_factor 1), added to results.json")
+    ap.add_argument("--glen-damping", action="store_true",
+                    help="only the glen factor at damping 0.5 (glen_factor 1)")
     ap.add_argument("--glen-block", action="store_true",
                     help="only the card in examples/creep's block (glen_factor 1)")
     a = ap.parse_args()
@@ -217,6 +232,8 @@ def main():
         res = glen_seeds(json.loads(RESULTS.read_text()))
     elif a.glen_nu:
         res = glen_nu(json.loads(RESULTS.read_text()))
+    elif a.glen_damping:
+        res = glen_damping(json.loads(RESULTS.read_text()))
     elif a.glen_block:
         res = glen_block(json.loads(RESULTS.read_text()))
     else:
