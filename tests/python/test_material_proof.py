@@ -27,6 +27,7 @@ was 1.4x).
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -76,3 +77,17 @@ def test_glen(sample):
     assert g["A"] == pytest.approx(g["A_input"], rel=0.25)
     if len(_A) == 2:
         assert _A["d2"] == pytest.approx(_A["d"], rel=0.25)
+
+
+def test_resolution_pair_is_the_same_sample():
+    """d/2 covers the same physical sample as d with 4x the discs, and d/2 on a sample L
+    is the lattice of d on 2L scaled by 1/2 (why only L/d enters the strength law)."""
+    a, b = mm.lattice("d"), mm.lattice("d2")
+    assert a.box == pytest.approx(b.box) and len(b.x) == 4 * len(a.x)
+    assert 2 * b.radius.mean() == pytest.approx(0.5 * 2 * a.radius.mean(), rel=0.01)
+    big = mm.lattice("d", size=2)
+    assert big.x == pytest.approx(2 * b.x, rel=1e-12, abs=1e-12)
+    assert (big.pairs == b.pairs).all()
+    # every disc bonded, beams periodic in x and y
+    assert (np.bincount(a.pairs.ravel(), minlength=len(a.x)) > 0).all()
+    assert (a.shift[:, 0] != 0).any() and (a.shift[:, 1] != 0).any()
