@@ -83,11 +83,29 @@ def test_predicted_wall_time_against_three_real_runs(tmp_path):
     (other sizes and lengths) within a factor 2 (the bound is loose for a
     shared machine: under a load of 5-7 on 2 cores the runs took 1.6-2.4x
     the prediction; a plan that counted discs or steps wrong would be off
-    by far more)."""
-    rate = plan.measure_rate(n_side=50, steps=500, workdir=tmp_path / "cal")
+    by far more).  The rate is measured again just before each run: on the shared
+    machine the load changes within seconds (one calibration for all three once
+    gave 0.46, 0.96, 0.49)."""
     ratios = []
     for n_side, steps in ((35, 1000), (70, 250), (50, 800)):
+        rate = plan.measure_rate(n_side=50, steps=500, workdir=tmp_path / f"cal{n_side}")
         t = plan.time_run(n_side=n_side, steps=steps, workdir=tmp_path / f"r{n_side}")
         ratios.append((t.atoms * t.steps / rate) / t.seconds)
     assert all(0.5 < q < 2.0 for q in ratios), ratios
     assert np.std(np.log(ratios)) < 0.4
+
+
+def test_plan_prints_the_measured_strength_law():
+    """The plan's strength line is the weakest-link law of examples/material at the
+    plan's disc count (S(N) = 0.520 (N/256)^-0.078), and the other lines carry the
+    measured moduli and Glen numbers."""
+    from icedem import material
+    p = plan.make_plan(16, 13.9, 1.0, 1.0)
+    S = 0.520 * (p.n_discs / 256) ** -0.078
+    assert f"{S:.3f} of the mean-field" in p.accuracy["strength"]
+    assert f"{material.measured_strength_factor(p.n_discs):.3f}" in p.accuracy["strength"]
+    assert "extrapolated" not in p.accuracy["strength"]
+    big = plan.make_plan(600, 120, 4, 1.0)
+    assert "extrapolated" in big.accuracy["strength"]
+    assert "0.04 %" in p.accuracy["moduli"] and "glen factor" in p.accuracy["glen"]
+    assert "strength" in p.summary()
