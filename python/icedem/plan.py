@@ -34,12 +34,15 @@ __all__ = ["Plan", "PlanError", "make_plan", "measure_rate", "time_run", "BENCH_
 
 # disc-steps per second per core of a bare beam lattice: bench/in.icedem on the 2-core
 # development VM, 40 000 discs, 1000 steps, 1 rank: 4.90 s (doc/benchmarks.md, 17 Dec 2026),
-# i.e. 8.2e6, less the 5-8 % that the in-place beam history costs since (paired runs)
+# i.e. 8.2e6, less the 5-8 % that the in-place beam history cost when this was set
+# (paired runs; 1.6-3.2 % since the alignment change, so 7.7e6 is now ~4 % low; kept:
+# the plan's check against real runs in doc/material.md used it)
 BENCH_RATE = 7.7e6
 # whole scene against the bare lattice, per disc and core: the glacier (contacts with
-# friction, creep every 10 steps, buoyancy, walls, fragments, balance, dumps) ran at
-# 0.72 of the bare deck's disc-steps/s on 2 ranks (issue 15, four interleaved rounds)
-SCENE_FACTOR = {"bare": 1.0, "full": 0.72}
+# friction, creep every 10 steps, buoyancy, walls, fragments, balance, dumps) runs at
+# 0.89-0.90 of the bare deck's disc-steps/s (bench/scene_cost.py --paired full,bare,
+# 1 rank each; 0.72-0.73 before fix icedem/feed and the bed plane: doc/benchmarks.md)
+SCENE_FACTOR = {"bare": 1.0, "full": 0.89}
 # parallel efficiency per core: 0.89-0.96 measured from 1 to 2 ranks at 1e5 discs
 # (doc/benchmarks.md); beyond 2 cores not measured (the same value is assumed)
 EFFICIENCY = {1: 1.0, 2: 0.92}
