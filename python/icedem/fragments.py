@@ -42,8 +42,9 @@ if TYPE_CHECKING:
 __all__ = ["fragment_labels", "fragment_sizes", "sizes_from_labels",
            "log_binned_distribution", "fit_power_law", "PowerLawFit",
            "fit_power_law_cutoff", "CutoffFit", "fit_two_component",
-           "TwoComponentFit", "event_series", "calving_series", "calving_events",
-           "FragmentAnalysis"]
+           "TwoComponentFit", "power_law_range", "scaling_exponent", "fit_power_law_window",
+           "event_series",
+           "calving_series", "calving_events", "FragmentAnalysis"]
 
 
 def fragment_labels(n_atoms: int, beams: ArrayLike, ids: ArrayLike | None = None
@@ -663,6 +664,139 @@ def _model_ks(s, pmf, s_min, discrete):
     model = np.interp(np.log(s), v, cdf)
     return float(max(np.max(np.abs(np.arange(1, n + 1) / n - model)),
                      np.max(np.abs(np.arange(0, n) / n - model))))
+
+
+def power_law_range(fit: TwoComponentFit, s_max: float | None = None) -> tuple[float, float]:
+    """The sizes where the power-law part of a two-component fit holds.
+
+    From ``fit.s_min`` to the smallest of: the power law's own cut-off s0,
+    the first size where the exponential part's probability reaches the
+    power-law part's (w s^-tau e^{-s/s0}/Z1 <= (1 - w) e^{-s/s1}/Z2), and
+    ``s_max`` (e.g. the largest fragment observed).
+
+    Parameters
+    ----------
+    fit : TwoComponentFit
+        The fit (``fit_two_component``).
+    s_max : float, optional
+        Upper bound, e.g. the largest observed size.
+
+    Returns
+    -------
+    s_hi : float
+        Upper end of the power-law range (s_min when the exponential part
+        dominates already at s_min).
+    decades : float
+        log10(s_hi / s_min), >= 0.
+    """
+    lo = float(fit.s_min)
+    hi = float(fit.s0) if s_max is None else min(float(fit.s0), float(s_max))
+    if hi <= lo:
+        return lo, 0.0
+    s = np.unique(np.round(np.geomspace(lo, hi, 2000))) if fit.discrete else \
+        np.geomspace(lo, hi, 2000)
+    z1 = _cutoff_norm(fit.tau, fit.s0, fit.s_min, fit.discrete)
+    pl = fit.w * s ** -fit.tau * np.exp(-s / fit.s0) / z1
+    ex = (1.0 - fit.w) * _exp_pmf(s, fit.s1, fit.s_min, fit.discrete)
+    over = np.nonzero(ex >= pl)[0]
+    if len(over):
+        hi = float(s[over[0]])
+    return hi, float(np.log10(hi / lo))
+
+
+def fit_power_law_window(sizes: ArrayLike, lo: int, hi: int, n_boot: int = 0,
+                         seed: int = 0) -> tuple[float, float, int]:
+    """Exponent of a discrete power law p(s) ∝ s^-tau on the integers lo..hi only.
+
+    Maximum likelihood with the sizes outside [lo, hi] left out and the
+    normalisation summed over lo..hi (no cut-off form assumed): the local
+    exponent of the distribution in that window, a diagnostic beside the
+    fitted forms.
+
+    Parameters
+    ----------
+    sizes : array_like
+        Positive integer sizes.
+    lo, hi : int
+        Window, 1 <= lo < hi.
+    n_boot : int, optional
+        Bootstrap resamples of the sizes in the window for the error.
+    seed : int, optional
+        Seed of the bootstrap.
+
+    Returns
+    -------
+    tau : float
+        The exponent (bounded to [-5, 10]).
+    tau_err : float
+        Bootstrap standard deviation (nan without bootstrap).
+    n : int
+        Sizes in the window.
+    """
+    s = np.asarray(sizes, float)
+    lo, hi = int(lo), int(hi)
+    if not 1 <= lo < hi:
+        raise ValueError("fit_power_law_window: need 1 <= lo < hi")
+    s = s[(s >= lo) & (s <= hi)]
+    if len(s) < 3:
+        raise ValueError(f"fit_power_law_window: fewer than 3 sizes in [{lo}, {hi}]")
+    lk = np.log(np.arange(lo, hi + 1, dtype=float))
+
+    def tau_of(sum_log, n):
+        def nll(t):
+            return n * special.logsumexp(-t * lk) + t * sum_log
+        return float(optimize.minimize_scalar(nll, bounds=(-5.0, 10.0), method="bounded",
+                                              options={"xatol": 1e-8}).x)
+
+    logs = np.log(s)
+    tau = tau_of(logs.sum(), len(s))
+    err = float("nan")
+    if n_boot:
+        rng = np.random.default_rng(seed)
+        bt = [tau_of(logs[rng.integers(0, len(s), len(s))].sum(), len(s)) for _ in range(n_boot)]
+        err = float(np.std(bt, ddof=1))
+    return tau, err, len(s)
+
+
+def scaling_exponent(x: ArrayLike, y: ArrayLike, ln_y_err: ArrayLike | None = None
+                     ) -> tuple[float, float, float]:
+    """Exponent beta of y ∝ x^beta by weighted least squares in log-log.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Positive values (e.g. strain rates and cut-off sizes), at least 2.
+    ln_y_err : array_like, optional
+        Standard errors of ln y (e.g. a bootstrap's ``ln_s1_err``); default
+        equal weights.
+
+    Returns
+    -------
+    beta : float
+        Slope of ln y against ln x.
+    beta_err : float
+        Its standard error from ``ln_y_err`` (nan without errors or with 2
+        points and no errors).
+    prefactor : float
+        y at x = 1.
+    """
+    lx, ly = np.log(np.asarray(x, float)), np.log(np.asarray(y, float))
+    if len(lx) < 2 or np.ptp(lx) == 0:
+        raise ValueError("scaling_exponent: need at least 2 distinct x")
+    if ln_y_err is None:
+        w = np.ones_like(lx)
+    else:
+        e = np.asarray(ln_y_err, float)
+        w = 1.0 / np.where(e > 0, e, np.inf) ** 2
+        if not np.all(np.isfinite(e)) or np.count_nonzero(w) < 2:
+            w = np.ones_like(lx)
+            ln_y_err = None
+    xm = np.sum(w * lx) / np.sum(w)
+    sxx = np.sum(w * (lx - xm) ** 2)
+    beta = float(np.sum(w * (lx - xm) * ly) / sxx)
+    a = float(np.sum(w * ly) / np.sum(w) - beta * xm)
+    err = float(np.sqrt(1.0 / sxx)) if ln_y_err is not None else float("nan")
+    return beta, err, float(np.exp(a))
 
 
 def event_series(events: np.ndarray | ArrayLike, bin_steps: int, field: str = "step",
