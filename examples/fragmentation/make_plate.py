@@ -1,13 +1,16 @@
 #!/usr/bin/env python
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Generate the plate of examples/fragmentation: random polydisperse discs on a
 jittered triangular lattice inside a circle, joined by Delaunay + C beams.
 
-    python make_plate.py [--radius 50] [--jitter 0.15] [--C 1.15] [--seed 1]
+    python make_plate.py [--radius 50] [--jitter 0.1] [--C 1.2] [--seed 1]
                          [--eps-c 1.1e-4] [--out data.plate]
 
 Writes the data file (bpm/sphere, ids 1..N) and params.plate (LAMMPS
-variables: beam and contact coefficients from Eq. 8 for ice, Y = 9 GPa,
-nu = 0.3, the energy threshold E_c = 1/2 ks eps_c^2 and the plate centre).
+variables: beam and contact coefficients of the material card
+icedem.material.make_card for this lattice (ice, Y = 9 GPa, nu = 0.3,
+damping 0.1, Eq. 8), the energy threshold E_c = 1/2 ks eps_c^2 (the card's
+E_creep) and the plate centre).
 """
 
 import argparse

@@ -28,7 +28,8 @@ sys.path.insert(0, str(ROOT / "studies" / "fragmentation"))
 RUNS = [(167, r, s, 1) for s in (1, 2, 3, 4, 5) for r in ("0.03", "0.01", "0.003")] + \
        [(528, "0.03", 1, 2)] + \
        [(50, "0.01", s, 1) for s in range(1, 11)] + \
-       [(50, r, s, 1) for r in ("0.033", "0.1") for s in (1, 2, 3)]
+       [(50, r, s, 1) for r in ("0.033", "0.1") for s in (1, 2, 3)] + \
+       [(250, "0.002", 1, 1)]   # added after the others: a lower rate at eps_dot R/(c eps_c) = 1.45
 
 
 def dump(R, rate, seed):

@@ -1,4 +1,5 @@
 #!/usr/bin/env python
+# SPDX-License-Identifier: GPL-2.0-or-later
 """Fragment size distributions of examples/fragmentation runs.
 
     python analyze_fragments.py frag.0.01.s*.dump frag.0.03.s*.dump ... [--out fragmentation]
