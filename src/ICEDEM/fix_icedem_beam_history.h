@@ -43,7 +43,10 @@ struct IcedemBreakEvent {
 // packed), which detect slots that other commands such as delete_bonds or
 // create_bonds have reshuffled.  A slot with l0 = 0 is "not yet seen": the
 // bond style sets it stress-free.  The force loop reads the reference of a
-// bond-list entry in place (entry_ref), through the entry's slot index.
+// bond-list entry in place, through a pointer to its slot set at the
+// neighbour build (entry_ref_ptrs); others through the slot index (entry_ref).
+// The slots are re-aligned with the bonds by partner ID at the setup of a run
+// and, at a neighbour build, for the discs whose bond count changed.
 
 class FixIcedemBeamHistory : public Fix {
  public:
@@ -95,12 +98,9 @@ class FixIcedemBeamHistory : public Fix {
   // i1 = bondlist[n][0]: in place, in i1's slot
   const double *entry_ref(int n, int i1) const { return hist[i1] + bslot[n] * NREF; }
   const double *entry_ref(int n) const;
-  // the same for a loop over the entries (valid until beams are added):
-  // entry n's reference is rows()[i1] + entry_slots()[n] * NREF
-  const double *const *rows() const { return hist; }
-  const int *entry_slots() const { return bslot; }
-  // the same as pointers, entry n's reference at entry_ref_ptrs()[n] (set at
-  // each neighbour build; valid until rows move: beams added, atoms migrate)
+  // the same for a loop over the entries: entry n's reference at
+  // entry_ref_ptrs()[n] (set at each neighbour build; valid until rows move:
+  // beams added, atoms migrate)
   const double *const *entry_ref_ptrs() const { return bref; }
   // per entry 1 if atom2 has the lower ID (is disc a)
   const char *entry_swap() const { return bswap; }
