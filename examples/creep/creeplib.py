@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from icedem.io import read_log
 from icedem.lattice import delaunay_beams
@@ -49,6 +50,7 @@ class Params:
     ramp: float = 20.0           # load ramp time
     creep_seed: int = 4711
     bed_rotate: bool = False     # frozen floor row: positions fixed, rotation free (bed_lines)
+    sub_rows: int = 0            # rows of an elastic substrate prepended below row 0 (make_lattice)
     extra: dict = field(default_factory=dict)
 
 
@@ -64,20 +66,36 @@ def make_lattice(p: Params):
     Beams: Delaunay edges (icedem.lattice.delaunay_beams on three copies of the
     block side by side, so the periodic seam is triangulated like the
     interior) with d <= C (r1 + r2).  Returns dict(x, r, types, bonds, box, Lx, H).
+
+    p.sub_rows = b > 0: b more rows of the same lattice below (a substrate; the
+    slab's elastic bed, slablib), drawn from their own random stream (seed +
+    100003) so that rows b .. b + ny - 1 are the rows 0 .. ny - 1 of the lattice
+    without substrate (same jitter, row b flat like the old row 0); the bottom
+    row is flat, type 2; the whole lattice has b + ny rows, H its full height.
     """
     rng = np.random.default_rng(p.seed)
     a, h = 1.0, np.sqrt(3.0) / 2.0
-    n = p.nx * p.ny
+    b = p.sub_rows
     x = np.array([[(i + 0.5 * (j % 2)) * a, j * h] for j in range(p.ny) for i in range(p.nx)])
     x += rng.uniform(-p.jitter, p.jitter, x.shape)
     x[: p.nx, 1] = 0.0                               # flat floor and platen rows
     x[-p.nx:, 1] = (p.ny - 1) * h
+    if b:
+        rs = np.random.default_rng(p.seed + 100003)
+        xs = np.array([[(i + 0.5 * (j % 2)) * a, j * h] for j in range(-b, 0) for i in range(p.nx)])
+        xs += rs.uniform(-p.jitter, p.jitter, xs.shape)
+        xs[: p.nx, 1] = -b * h
+        x = np.concatenate([xs, x]) + [0.0, b * h]
+    nrow = p.ny + b
+    n = p.nx * nrow
     Lx = p.nx * a
     tiles = np.concatenate([x + [s * Lx, 0.0] for s in (-1, 0, 1)])
-    # radii: half nearest-neighbour distance
-    d = np.linalg.norm(x[:, None, :] - tiles[None, :, :], axis=2)
-    d[d == 0.0] = np.inf
-    r = 0.5 * d.min(axis=1)
+    # radii: half nearest-neighbour distance (k-d tree for the neighbour, the distance itself
+    # evaluated as before, so the radii are bit-identical to the dense all-pairs minimum)
+    _, nb = cKDTree(tiles).query(x, k=2)
+    j = np.where(np.arange(n)[:, None] + n == nb, -1, nb)        # drop self (middle copy)
+    j = np.array([row[row >= 0][0] for row in j])
+    r = 0.5 * np.linalg.norm(x - tiles[j], axis=1)
     res = delaunay_beams(tiles, np.tile(r, 3), p.C)
     pairs = set()
     for i, j in np.asarray(res.pairs):
@@ -90,9 +108,9 @@ def make_lattice(p: Params):
     types[: p.nx] = 2
     types[-p.nx:] = 3
     margin = 3.0
-    box = (-0.25 * a, Lx - 0.25 * a, -margin, (p.ny - 1) * h + margin)
+    box = (-0.25 * a, Lx - 0.25 * a, -margin, (nrow - 1) * h + margin)
     x[:, 0] = (x[:, 0] - box[0]) % Lx + box[0]
-    return dict(x=x, r=r, types=types, bonds=bonds, box=box, Lx=float(Lx), H=float((p.ny - 1) * h))
+    return dict(x=x, r=r, types=types, bonds=bonds, box=box, Lx=float(Lx), H=float((nrow - 1) * h))
 
 
 def write_data(path, lat, extra_bonds=8, extra_special=40):
@@ -232,6 +250,19 @@ thermo_modify format float %.10g norm no
 thermo {thermo_every}
 run {steps}
 """, steps
+
+
+def e_ratio(tau):
+    """Mean E/E_c of the beams of the block at shear stress tau (measured: about 0.01 at
+    tau = 0.1, growing as tau^2 in the elastic lattice)."""
+    return 0.01 * (tau / 0.1) ** 2
+
+
+def scaled_nu0(tau, m, nu_target=0.005):
+    """nu0 giving the mean creep event rate nu_target per beam at stress tau (the scaled
+    series: in the quasi-static limit gamma_dot = nu0 f(tau) exactly, so rate / nu0 is fitted;
+    with one nu0 for all levels the event rate would change by tau^(2m)).  6 digits."""
+    return float(f"{nu_target / e_ratio(tau) ** m:.6g}")
 
 
 # ----------------------------------------------------------------------------

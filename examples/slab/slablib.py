@@ -53,17 +53,21 @@ class Slab:
     seed: int = 1            # lattice seed (creeplib.make_lattice; the calibration block uses 1)
     thermo_every: int = 500
     bed_rotate: bool = False  # bed row: positions fixed, rotation free (creeplib.bed_lines)
+    sub_rows: int = 0         # elastic bed: this many rows of the same lattice below the bed row
+                              # (the bottom one frozen; they do not creep); the bed row (z = 0)
+                              # then moves and rotates, bonded to the substrate (see deck)
 
 
 def params(s: Slab) -> Params:
-    return Params(nx=s.nx, ny=s.ny, nu0=s.nu0, m=1.0, seed=s.seed, ramp=s.ramp, bed_rotate=s.bed_rotate)
+    return Params(nx=s.nx, ny=s.ny, nu0=s.nu0, m=1.0, seed=s.seed, ramp=s.ramp, bed_rotate=s.bed_rotate,
+                  sub_rows=s.sub_rows)
 
 
 def geometry(s: Slab, lat):
     """Row masses, heights and the equivalent continuum slab."""
     h = np.sqrt(3.0) / 2.0
     N = s.ny - 1
-    mass = np.pi * lat["r"] ** 2                      # density/disc 1.0
+    mass = np.pi * lat["r"][s.sub_rows * s.nx:] ** 2  # density/disc 1.0; bed row and slab only
     mrow = mass.reshape(s.ny, s.nx).sum(axis=1)       # rows are contiguous id blocks
     Lx = lat["Lx"]
     M = mrow[1:].sum()
@@ -75,14 +79,30 @@ def geometry(s: Slab, lat):
 
 
 def deck(s: Slab, lat, geo):
+    """The LAMMPS deck.  Frozen bed (default): row 0 not integrated, rows 1..N mobile
+    (gravity, creep).  s.bed_rotate: row 0 rotates (creeplib.bed_lines).  s.sub_rows = b > 0
+    (elastic bed): the lattice has b more rows below the bed row; the lowest is frozen, the
+    others and the bed row are integrated without gravity; the creep fix acts on the bed row
+    and the slab (group creepers), so the beams inside the substrate and those joining it to
+    the bed row never creep or re-form (they stay elastic) while the bed row's beams to
+    row 1 creep like any slab beam; gravity acts on the slab rows 1..N (group slab)."""
     p = params(s)
     steps = int(round(s.T / p.dt))
+    b = s.sub_rows
+    if b and s.bed_rotate:
+        raise ValueError("sub_rows and bed_rotate exclude each other (the elastic bed row rotates anyway)")
+    if b:
+        groups = (f"group slab id > {(b + 1) * s.nx}\n"
+                  f"group creepers id > {b * s.nx}\n")
+        grav, creep_group = "slab", "creepers"
+    else:
+        groups, grav, creep_group = "", "mobile", "all"
     return f"""# slab on a slope: Glen creep against Nye (examples/slab)
 {deck_header(boundary="p f p", cutoff=3.0)}read_data data.lat
 set group all density/disc 1.0
 group bot type 2
 group mobile subtract all bot
-variable row atom floor((id-1)/{s.nx})+1
+{groups}variable row atom floor((id-1)/{s.nx})+1
 compute rows all chunk/atom v_row nchunk once ids once compress no
 compute com all com/chunk rows
 pair_style icedem/contact
@@ -94,8 +114,8 @@ fix nve mobile icedem/nve
 {bed_lines(s.bed_rotate)}compute beams all icedem/beams
 variable t equal elapsed*dt
 variable gx equal {float(geo['gx'])!r}*ternary(v_t<{s.ramp!r},v_t/{s.ramp!r},1.0)
-fix grav mobile gravity v_gx vector 1 0 0
-fix creep all icedem/creep {p.nevery} seed {p.creep_seed} break {p.nu0} exponent {p.m} create {p.cnew} {p.rate} maxbeams {coordination_max(lat)}
+fix grav {grav} gravity v_gx vector 1 0 0
+fix creep {creep_group} icedem/creep {p.nevery} seed {p.creep_seed} break {p.nu0} exponent {p.m} create {p.cnew} {p.rate} maxbeams {coordination_max(lat)}
 variable brittle equal c_beams[1]-f_creep[1]
 variable ymax equal bound(mobile,ymax)
 fix rowx all ave/time {s.thermo_every} 1 {s.thermo_every} c_com[1] mode vector file rows.dat
@@ -181,7 +201,14 @@ def run(s: Slab, workdir):
     out = run_deck(d, workdir, lat, timeout=7200)
     wall = time.time() - t0
     th = thermo_table(out)
-    add_rows(th, Path(workdir) / "rows.dat", s.ny, p.dt)
+    add_rows(th, Path(workdir) / "rows.dat", s.ny + s.sub_rows, p.dt)
+    b = s.sub_rows
+    if b:      # rows of the substrate off; the bed row is row 0, velocities relative to it
+        ub, _ = velocities({"v_t": th["v_t"], "v_x0": th[f"v_x{b}"]}, s.t0)
+        for k in range(s.ny):
+            th[f"v_x{k}"] = th[f"v_x{k + b}"] - th[f"v_x{b}"]
+        for k in range(s.ny, s.ny + b):
+            del th[f"v_x{k}"]
     u, e = velocities(th, s.t0)
     u_cal, tau = predicted(geo, 2 * A_CAL, N_CAL)
     u_fitlaw, _ = predicted(geo, PREF_FIT, N_FIT)
@@ -212,6 +239,8 @@ def run(s: Slab, workdir):
         ymax0=float(th["v_ymax"][0]), ymax_end=float(th["v_ymax"][-1]),
         loop_s=loop_time(out), wall_s=wall, natoms=len(lat["x"]),
         steps=int(round(s.T / p.dt)))
+    if b:
+        res.update(u_bed=float(ub[0]), natoms_slab=s.nx * s.ny)
     if s.bed_rotate:
         res.update(bed_move_max=float(th["c_bedmove"].max()), bed_phi_end=float(th["c_bedphi"][-1]),
                    bed_phi=th["c_bedphi"].tolist())

@@ -29,8 +29,8 @@ HERE = Path(__file__).resolve().parent
 # the scene library stays with the example it generates (examples/creep)
 sys.path.insert(0, str(HERE.parents[1] / "examples" / "creep"))
 from creeplib import (Params, a_fixed_n, creep_deck, glen_fit, layer_rates,  # noqa: E402
-                      loop_time, make_lattice, rate_deck, read_rows, run_deck, steady_rate,
-                      thermo_table)
+                      loop_time, make_lattice, rate_deck, read_rows, run_deck, scaled_nu0,
+                      steady_rate, thermo_table)
 
 # all results of the study in one file, a dict keyed by run tag (the former
 # results/<tag>.json files: m1, interior_m1_s5_bedrot, fastslow, scaling, ...)
@@ -47,9 +47,6 @@ def save_result(tag, res):
     RESULTS.write_text(json.dumps(dict(sorted(d.items())), indent=1) + "\n")
 TAUS = [0.02, 0.032, 0.05, 0.08, 0.125, 0.2]
 GMAX = 0.03      # end of the steady window (total shear strain; tertiary creep beyond ~0.05)
-# mean E/E_c of the beams at tau (measured: about 0.01 at tau = 0.1, ~ tau^2)
-def e_ratio(tau):
-    return 0.01 * (tau / 0.1) ** 2
 
 
 DEFAULT_NU0 = {0.0: 0.003, 1.0: 0.3, 2.0: 1.0}
@@ -68,9 +65,12 @@ def run_level(p, lat, tau, T, workdir, t_start=None, rows=False):
     t, g = th["v_t"], th["v_gamma"]
     if t_start is None:
         t_start = 5 * p.ramp
-    rate, err, halves = steady_rate(t, g, t_start)
+    if np.sum(t >= t_start) < 16:         # halted (gamma > GMAX) before a steady window: no rate
+        rate, err, halves = float("nan"), float("nan"), [float("nan")] * 2
+    else:
+        rate, err, halves = steady_rate(t, g, t_start)
     extra = {}
-    if rows:
+    if rows and np.isfinite(rate):
         st, X = read_rows(Path(workdir) / "rows.dat")
         extra["layers"] = {f"{b}_{tp}": layer_rates(st * p.dt, X, t_start, b, tp) for b, tp in SKIPS}
     return dict(**extra, tau=tau, nu0=p.nu0, m=p.m, T=T, t_end=float(t[-1]), t_start=t_start, rate=rate, err=err,
@@ -84,7 +84,9 @@ def run_level(p, lat, tau, T, workdir, t_start=None, rows=False):
 
 
 def series(m, scaled, taus, T, nu0=None, nu_target=0.005, workers=2, tag=None, rate=None,
-           cnew=None, nx=None, ny=None, rows=False, bed_rotate=False, seed=None):
+           cnew=None, nx=None, ny=None, rows=False, bed_rotate=False, seed=None, reuse=()):
+    """reuse: stored rows (results.json rows of other series) taken instead of a run where
+    tau, nu0, m, T and the run's settings agree (and, with rows, the row data exist)."""
     kw = {}
     if seed is not None:
         kw["seed"] = seed
@@ -105,7 +107,7 @@ def series(m, scaled, taus, T, nu0=None, nu_target=0.005, workers=2, tag=None, r
     for tau in taus:
         if scaled:
             # same mean event rate nu_target at every level (quasi-static time rescaling)
-            nu0_l = nu_target / e_ratio(tau) ** m
+            nu0_l = scaled_nu0(tau, m, nu_target)
         else:
             nu0_l = DEFAULT_NU0[m] if nu0 is None else nu0
         p = Params(m=m, nu0=float(f"{nu0_l:.6g}"), **kw)
@@ -113,6 +115,11 @@ def series(m, scaled, taus, T, nu0=None, nu_target=0.005, workers=2, tag=None, r
 
     def one(job):
         p, tau = job
+        for r in reuse:
+            if (r["tau"] == tau and r["nu0"] == p.nu0 and r["m"] == p.m and r["T"] == T
+                    and (not rows or "layers" in r)):
+                print(f"tau {tau:g}: reusing the stored run {r['workdir']}")
+                return r
         return run_level(p, lat, tau, T, HERE / "runs" / tag / f"tau{tau:g}", rows=rows)
 
     t0 = time.time()
@@ -120,11 +127,12 @@ def series(m, scaled, taus, T, nu0=None, nu_target=0.005, workers=2, tag=None, r
     with ThreadPoolExecutor(workers) as ex:
         rows = list(ex.map(one, jobs))
     wall = time.time() - t0
-    tau = np.array([r["tau"] for r in rows])
-    y = np.array([r["rate"] / (r["nu0"] if scaled else 1.0) for r in rows])
-    e = np.array([r["err"] / (r["nu0"] if scaled else 1.0) for r in rows])
-    fit = glen_fit(tau, y, e)
-    res = dict(tag=tag, m=m, scaled=scaled, rows=rows, fit=fit, wall_s=wall,
+    ok = [r for r in rows if np.isfinite(r["rate"])]        # levels halted before a steady window: no rate
+    tau = np.array([r["tau"] for r in ok])
+    y = np.array([r["rate"] / (r["nu0"] if scaled else 1.0) for r in ok])
+    e = np.array([r["err"] / (r["nu0"] if scaled else 1.0) for r in ok])
+    fit = glen_fit(tau, y, e) if len(ok) >= 2 else None
+    res = dict(tag=tag, m=m, scaled=scaled, rows=rows, fit=fit, wall_s=wall, nu_target=nu_target if scaled else None,
                lattice=dict(n=len(lat["x"]), beams=len(lat["bonds"]), Lx=lat["Lx"], H=lat["H"]),
                params={k: v for k, v in vars(base).items() if k not in ("nu0", "extra")})
     if want_rows:
@@ -140,11 +148,14 @@ def interior_fits(res):
     """Glen fits (free n, and n = 3 fixed: A of gamma_dot = 2 A tau^3) of the whole-block
     rates and of the interior-layer rates of each skip choice."""
     tau = np.array([r["tau"] for r in res["rows"]])
+    # scaled series: rate / nu0 (the quantity fitted there)
+    div = np.array([r["nu0"] if res.get("scaled") else 1.0 for r in res["rows"]])
     out = {}
-    sets = {"whole": ([r["rate"] for r in res["rows"]], [r["err"] for r in res["rows"]])}
+    sets = {"whole": (np.array([r["rate"] for r in res["rows"]]) / div,
+                      np.array([r["err"] for r in res["rows"]]) / div)}
     for key in res["rows"][0]["layers"]:
-        sets[key] = ([r["layers"][key]["interior"] for r in res["rows"]],
-                     [r["layers"][key]["interior_err"] for r in res["rows"]])
+        sets[key] = (np.array([r["layers"][key]["interior"] for r in res["rows"]]) / div,
+                     np.array([r["layers"][key]["interior_err"] for r in res["rows"]]) / div)
     for key, (y, e) in sets.items():
         f = glen_fit(tau, y, e)
         out[key] = dict(n=f["n"], n_err=f["n_err"], prefactor=f["A"], A_free=f["A"] / 2,
@@ -181,8 +192,120 @@ def print_series(res):
               f"{r['halves'][0]:11.3e} {r['halves'][1]:11.3e} {r['creep_breaks']:7d} "
               f"{r['brittle']:5d} {r['gamma_end']:8.4f} {r['loop_s']:7.1f}")
     f = res["fit"]
-    print(f"n = {f['n']:.3f} +- {f['n_err']:.3f}   prefactor = {f['A']:.4g}   "
-          f"chi2/dof = {f['chi2']:.1f}/{f['dof']}")
+    if f is not None:
+        print(f"n = {f['n']:.3f} +- {f['n_err']:.3f}   prefactor = {f['A']:.4g}   "
+              f"chi2/dof = {f['chi2']:.1f}/{f['dof']}")
+
+
+# ----------------------------------------------------------------------------
+# Glen over two decades of stress on a 1e4-disc block (issue 16, item 2; --decades)
+
+DEC_NX, DEC_NY = 128, 80                 # 10 240 discs
+# stresses: 2.5 decades, factor sqrt(10) apart; two windows of two decades are fitted (DEC_WINDOWS)
+DEC_TAUS = [0.00079, 0.0025, 0.0079, 0.025, 0.079, 0.25]
+DEC_WINDOWS = {"main": (0.0025, 0.25), "low": (0.00079, 0.079)}
+DEC_TOP = [0.32, 0.4, 0.5, 0.63]         # above the range (m = 1 only): where the rate leaves the law
+DEC_T = 300.0                            # run time per level (steady window t = 100 .. 300 or to gamma = GMAX)
+DEC_NU = 0.005                           # mean event rate per beam at every level (scaled nu0)
+DEC_TOL = 0.1                            # PASS: |n - (2m + 1)| <= DEC_TOL
+DEC_DEPART = 0.10                        # the range ends where |rate / law - 1| > 10 %
+DEC_BRITTLE = 0.01                       # ... or brittle breaks exceed 1 % of the creep breaks
+
+
+def decades(m, nx=DEC_NX, ny=DEC_NY, taus=DEC_TAUS, top=None, T=DEC_T, nu_target=DEC_NU, tag=None):
+    """Glen's law over two decades of stress on an nx x ny block (issue 16 item 2), scaled
+    nu0 at every level (mean event rate nu_target; with one nu0 the event rate would span
+    2m x 2.5 decades), rate / nu0 fitted.  Row centres of mass are written (interior-layer
+    rates).  top: stresses above the range (no rows), where the rate leaves the law.  Levels
+    already stored under the same tag (same tau, nu0, T, block) are reused, not rerun.
+    Stores results.json[decades_m<M>] (and [..._top]); analysis and PASS/FAIL lines in
+    decades_analysis."""
+    tag = tag or f"decades_m{m:g}"
+    old = load_results()
+    reuse = [r for k in (tag, tag + "_top") if k in old and old[k]["params"]["nx"] == nx
+             and old[k]["params"]["ny"] == ny for r in old[k]["rows"]]
+    res = series(m, True, taus, T, nu_target=nu_target, workers=1, tag=tag, nx=nx, ny=ny, rows=True,
+                 reuse=reuse)
+    if top:
+        series(m, True, top, T, nu_target=nu_target, workers=1, tag=tag + "_top", nx=nx, ny=ny,
+               reuse=reuse + res["rows"])
+    return decades_analysis(tag)
+
+
+def decades_analysis(tag):
+    """Fits of rate / nu0 over the windows DEC_WINDOWS (whole block and interior layers 1_1),
+    brittle fraction per level, the levels above the range against the "low" window's law,
+    PASS/FAIL lines; stored into results.json[tag]."""
+    d = load_results()
+    res = d[tag]
+    m = res["m"]
+    want = 2 * m + 1
+    rows = sorted(res["rows"], key=lambda r: r["tau"])
+    res["rows"] = rows
+    res["interior"] = interior_fits(res)
+    windows, checks = {}, {}
+    for name, (lo, hi) in DEC_WINDOWS.items():
+        sel = [r for r in rows if lo * (1 - 1e-9) <= r["tau"] <= hi * (1 + 1e-9)]
+        if len(sel) < 3:
+            continue
+        tau = np.array([r["tau"] for r in sel])
+        y = np.array([r["rate"] / r["nu0"] for r in sel])
+        e = np.array([r["err"] / r["nu0"] for r in sel])
+        f = glen_fit(tau, y, e)
+        yi = np.array([r["layers"]["1_1"]["interior"] / r["nu0"] for r in sel])
+        ei = np.array([r["layers"]["1_1"]["interior_err"] / r["nu0"] for r in sel])
+        fi = glen_fit(tau, yi, ei)
+        bf = [r["brittle"] / max(1, r["creep_breaks"]) for r in sel]
+        windows[name] = dict(taus=tau.tolist(), span=float(tau.max() / tau.min()), fit=f, fit_interior=fi,
+                             brittle=[r["brittle"] for r in sel], brittle_fraction=bf,
+                             residuals=(y / (f["A"] * tau ** f["n"]) - 1).tolist())
+        checks[f"n_{name}"] = dict(
+            ok=bool(abs(f["n"] - want) <= DEC_TOL and tau.max() / tau.min() >= 100 * (1 - 1e-6)),
+            text=(f"window {lo:g} .. {hi:g} ({tau.max() / tau.min():.0f}x, {len(sel)} levels): n = {f['n']:.3f} "
+                  f"+- {f['n_err']:.3f} (want {want:g} +- {DEC_TOL}; chi2 {f['chi2']:.1f}/{f['dof']}); interior "
+                  f"layers n = {fi['n']:.3f} +- {fi['n_err']:.3f}; brittle breaks {sum(windows[name]['brittle'])} "
+                  f"(max {100 * max(bf):.2f} % of the creep breaks of a level)"))
+    res["windows"] = windows
+    first_brittle = next((r["tau"] for r in rows if r["brittle"] > 0), None)
+    law = windows.get("low", windows.get("main"))["fit"]
+    ends = []
+    top = d.get(tag + "_top")
+    above = sorted(top["rows"], key=lambda r: r["tau"]) if top else []
+    for r in [r for r in rows if r["tau"] > DEC_WINDOWS["low"][1]] + above:
+        pred = law["A"] * r["tau"] ** law["n"]
+        dep = r["rate"] / r["nu0"] / pred - 1 if np.isfinite(r["rate"]) else float("nan")
+        ends.append(dict(tau=r["tau"], departure=float(dep), brittle=r["brittle"],
+                         brittle_fraction=r["brittle"] / max(1, r["creep_breaks"]), t_end=r["t_end"],
+                         gamma_end=r["gamma_end"], halves=r["halves"], rate=r["rate"], nu0=r["nu0"]))
+    end_dep = next((e["tau"] for e in ends if not np.isfinite(e["departure"]) or abs(e["departure"]) > DEC_DEPART),
+                   None)
+    end_brit = next((e["tau"] for e in ends if e["brittle_fraction"] > DEC_BRITTLE), None)
+    res["end"] = dict(levels=ends, first_brittle=first_brittle, end_departure=end_dep, end_brittle=end_brit,
+                      rule=f"|rate / law(low window) - 1| > {DEC_DEPART}; brittle breaks > {DEC_BRITTLE} "
+                           "of the creep breaks")
+    res["checks"] = checks
+    d[tag] = res
+    RESULTS.write_text(json.dumps(dict(sorted(d.items())), indent=1) + "\n")
+    print_decades(res)
+    return res
+
+
+def print_decades(res):
+    m = res["m"]
+    print(f"# Glen over two decades: m = {m:g}, {res['lattice']['n']} discs, scaled nu0 (mean event rate "
+          f"{res.get('nu_target') or DEC_NU} per beam), rate/nu0 fitted")
+    for r in res["rows"]:
+        print(f"  tau {r['tau']:7.5g}: rate/nu0 {r['rate'] / r['nu0']:.4e} +- {100 * r['err'] / r['rate']:.2f} %, "
+              f"creep breaks {r['creep_breaks']}, brittle {r['brittle']}, t_end {r['t_end']:.0f}, "
+              f"gamma_end {r['gamma_end']:.4f}, loop {r['loop_s']:.0f} s")
+    e = res["end"]
+    for lv in e["levels"]:
+        print(f"  tau {lv['tau']:g}: rate / law(low window) - 1 = {100 * lv['departure']:+.1f} %, brittle "
+              f"{lv['brittle']} ({100 * lv['brittle_fraction']:.1f} % of the creep breaks), t_end {lv['t_end']:.0f}")
+    print(f"  first brittle break at tau = {e['first_brittle']}; brittle > {100 * DEC_BRITTLE:g} % of the events "
+          f"from tau = {e['end_brittle']}; rate off the law by > {100 * DEC_DEPART:g} % from tau = {e['end_departure']}")
+    for k, c in res["checks"].items():
+        print(f"{'PASS' if c['ok'] else 'FAIL'} decades m={m:g} {k}: {c['text']}")
 
 
 FASTSLOW = [("fast", 5e-3, 0.04), ("medium", 1e-3, 0.04), ("slow", 1e-5, 0.03)]
@@ -340,7 +463,19 @@ def main():
                          "tag suffix _bedrot")
     ap.add_argument("--seed", type=int, default=None, help="lattice seed (default 1); tag suffix _s<SEED>")
     ap.add_argument("--report", action="store_true")
+    ap.add_argument("--decades", action="store_true",
+                    help="Glen over two decades of stress on a 128 x 80 block (scaled nu0; with --m 1 also the "
+                         "levels above the range); results.json[decades_m<M>]")
     a = ap.parse_args()
+    if a.decades and a.report:
+        for k in sorted(k for k in load_results() if k.startswith("decades_m") and not k.endswith("_top")):
+            decades_analysis(k)
+        return
+    if a.decades:
+        decades(a.m, top=DEC_TOP if a.m == 1 else None, **({"T": a.T} if a.T != 4000.0 else {}),
+                **({"nx": a.nx} if a.nx else {}), **({"ny": a.ny} if a.ny else {}),
+                **({"tag": a.tag} if a.tag else {}))
+        return
     if a.fastslow:
         res = fastslow(workers=a.workers, only=a.only.split(",") if a.only else None)
         plot_fastslow(res, HERE / "fastslow.png")

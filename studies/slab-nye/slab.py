@@ -66,6 +66,9 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--bed-rotate", action="store_true",
                     help="bed row: positions fixed, rotation free (tag suffix _bedrot)")
+    ap.add_argument("--sub-rows", type=int, default=0,
+                    help="elastic bed: rows of the same lattice below the bed row (slablib.Slab.sub_rows; "
+                         "tag suffix _bedsub<B>)")
     ap.add_argument("--variants", action="store_true",
                     help="tables of the bed-condition and seed variants (no runs)")
     ap.add_argument("--report", action="store_true", help="only plot the stored results")
@@ -74,9 +77,15 @@ def main():
     ap.add_argument("--seeds", action="store_true",
                     help="seed statistics with a bootstrap over slab and calibration seeds (no runs)")
     ap.add_argument("--nboot", type=int, default=20000, help="bootstrap resamples (--seeds)")
+    ap.add_argument("--bed-substrate", action="store_true",
+                    help="elastic bed (--sub-rows runs) against the rotating bed, paired by seed (no runs; "
+                         "results.json[bedsub<SUB>], SUB from --sub-rows, default 4)")
     a = ap.parse_args()
     if a.seeds:
         seed_statistics(ny=a.ny if a.ny != 16 else 48, nboot=a.nboot)
+        return
+    if a.bed_substrate:
+        bed_substrate(ny=a.ny if a.ny != 16 else 48, sub=a.sub_rows or 4, nboot=a.nboot)
         return
     if a.variants:
         variants()
@@ -86,9 +95,10 @@ def main():
         report()
         return
     if not a.report:
-        s = Slab(nx=a.nx, ny=a.ny, tau_b=a.tau_b, T=a.T, t0=a.t0, seed=a.seed, bed_rotate=a.bed_rotate)
+        s = Slab(nx=a.nx, ny=a.ny, tau_b=a.tau_b, T=a.T, t0=a.t0, seed=a.seed, bed_rotate=a.bed_rotate,
+                 sub_rows=a.sub_rows)
         tag = (f"ny{a.ny}" + (f"_nx{a.nx}" if a.nx != 24 else "") + (f"_s{a.seed}" if a.seed != 1 else "")
-               + ("_bedrot" if a.bed_rotate else ""))
+               + ("_bedrot" if a.bed_rotate else "") + (f"_bedsub{a.sub_rows}" if a.sub_rows else ""))
         wd = HERE / "runs" / tag
         res, _ = run(s, wd)
         save_result(f"slab_{tag}", res)
@@ -156,7 +166,8 @@ def variants():
               f"f1(tau) = {', '.join(f'{v:.2f}' for v in c['f1'])}{extra}")
     groups = {}
     for _, r in matching(load_results(), "slab_ny*"):
-        bed = "rot" if r["slab"].get("bed_rotate", False) else "frozen"
+        bed = ("sub" if r["slab"].get("sub_rows", 0) else
+               "rot" if r["slab"].get("bed_rotate", False) else "frozen")
         if bed in cals:
             groups.setdefault((r["ny"], r["nx"], bed), []).append(r)
     out = []
@@ -336,6 +347,107 @@ def seed_statistics(ny=48, nx=24, nboot=20000, rng_seed=12345):
           f"max dev {100 * f['max']:.2f} % (row {f['row']}) +- {100 * f['boot_max']['se']:.2f} % "
           f"[{100 * f['boot_max']['p2_5']:.1f}, {100 * f['boot_max']['p97_5']:.1f}] %, "
           f"P(max < 5 %) = {f['boot_max']['p_below_0p05']:.2f}; rms {100 * f['rms']:.2f} %")
+    decide(n["max"], n["boot_max"]["se"], "rotating bed, plain Nye", n["row"])
+    return out
+
+
+SE_TARGET = 0.01      # issue 16 item 3: standard error of the max deviation below 1 %
+DEV_TARGET = 0.03     # ... and is the deviation below 3 %?
+Z_DECIDE = 2.0        # decided when the estimate is more than 2 standard errors from DEV_TARGET
+
+
+def decide(value, se, what, row=None):
+    """PASS/FAIL lines of issue 16 item 3 for one estimate of the max deviation and its
+    bootstrap standard error; returns dict(se_ok, decided, below)."""
+    z = (value - DEV_TARGET) / se
+    se_ok, decided = se < SE_TARGET, abs(z) > Z_DECIDE
+    at = f" (row {row})" if row is not None else ""
+    print(f"{'PASS' if se_ok else 'FAIL'} slab {what}: standard error of the max deviation "
+          f"{100 * se:.2f} % (target < {100 * SE_TARGET:.0f} %)")
+    verdict = ("below" if z < 0 else "above") if decided else "undecided against"
+    print(f"{'PASS' if decided and z < 0 else 'FAIL'} slab {what}: max deviation {100 * value:.2f} %{at} "
+          f"+- {100 * se:.2f} %: {verdict} {100 * DEV_TARGET:.0f} % ({z:+.1f} standard errors)")
+    return dict(se_ok=bool(se_ok), decided=bool(decided), below=bool(decided and z < 0), z=float(z))
+
+
+def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
+    """The elastic bed (slab.py --sub-rows SUB: SUB rows of the same lattice below the bed row,
+    not creeping) against the rotating bed, paired by lattice seed (the slab rows of a seed are
+    the same lattice in both).  For the paired seeds: basal-layer rate / interior law and the
+    signed deviation profiles of both beds (plain Nye, seed-mean interior A of the rotating-bed
+    calibration blocks, as in seed_statistics); the paired estimate of the elastic bed's
+    deviation over the whole rotating-bed ensemble, d_sub = d_rot(all seeds) + (d_sub - d_rot)(paired
+    seeds), with its max and a bootstrap standard error (rotating-bed seeds, pairs and
+    calibration blocks resampled independently).  results.json[bedsub<SUB>]."""
+    creep = load_results(CREEP_RESULTS)
+    cal_runs = [creep["interior_m1_bedrot"]] + [r for _, r in sorted(
+        matching(creep, "interior_m1_s*_bedrot"), key=lambda kr: _seed(kr[0]))]
+    cal_seeds = [CAL_SEED] + [_seed(k) for k, _ in matching(creep, "interior_m1_s*_bedrot")]
+    A = np.array([interior_calibration(r)["A3"] for r in cal_runs])
+    d = load_results()
+    rot = {r["slab"]["seed"]: r for _, r in matching(d, f"slab_ny{ny}*_bedrot")
+           if r["nx"] == nx and r["slab"]["seed"] not in cal_seeds}
+    subs = {r["slab"]["seed"]: r for _, r in matching(d, f"slab_ny{ny}*_bedsub{sub}") if r["nx"] == nx}
+    pairs = sorted(set(rot) & set(subs))
+    if not pairs:
+        print(f"no paired runs (slab_ny{ny}_s*_bedsub{sub} and _bedrot)")
+        return None
+    allrot = sorted(rot)
+
+    def arrays(rs):
+        U = np.array([r["u"] for r in rs])
+        T = np.array([(r["z"][1] - r["z"][0]) * np.asarray(r["tau_layers"]) ** 3 for r in rs])
+        return U, T
+
+    UR, TR = arrays([rot[k] for k in allrot])
+    UP, TP = arrays([rot[k] for k in pairs])
+    US, TS = arrays([subs[k] for k in pairs])
+
+    def dev(U, T, a):
+        u, t = U.mean(0), T.mean(0)
+        pr = np.concatenate([[0.0], np.cumsum(2 * a * t)])
+        return (u - pr)[1:] / u[-1]
+
+    def estimate(ir, ip, ia):
+        a = A[ia].mean()
+        return dev(UR[ir], TR[ir], a) + dev(US[ip], TS[ip], a) - dev(UP[ip], TP[ip], a)
+
+    R, P, C = len(allrot), len(pairs), len(A)
+    est = estimate(np.arange(R), np.arange(P), np.arange(C))
+    rng = np.random.default_rng(rng_seed)
+    boot = np.array([estimate(rng.integers(0, R, R), rng.integers(0, P, P), rng.integers(0, C, C))
+                     for _ in range(nboot)])
+    bmax = np.abs(boot).max(1)
+    h = float(rot[pairs[0]]["z"][1] - rot[pairs[0]]["z"][0])
+    basal = lambda r: float((r["u"][1] / h) / (2 * A.mean() * r["tau_layers"][0] ** 3))  # noqa: E731
+    direct_sub = dev(US, TS, A.mean())
+    direct_rot = dev(UP, TP, A.mean())
+    out = dict(ny=ny, nx=nx, sub_rows=sub, pairs=pairs, rot_seeds=allrot, cal_seeds=cal_seeds, A3_mean=float(A.mean()),
+               basal_sub=[basal(subs[k]) for k in pairs], basal_rot=[basal(rot[k]) for k in pairs],
+               u_bed_over_us=[subs[k]["u_bed"] / subs[k]["u"][-1] for k in pairs],
+               surface_ratio_sub_over_rot=[subs[k]["u"][-1] / rot[k]["u"][-1] for k in pairs],
+               dev_rows_paired=est.tolist(), dev_rows_paired_se=boot.std(0, ddof=1).tolist(),
+               max_paired=float(np.abs(est).max()), row_paired=int(np.argmax(np.abs(est))) + 1,
+               max_paired_se=float(bmax.std(ddof=1)),
+               max_paired_p=[float(np.percentile(bmax, 2.5)), float(np.percentile(bmax, 97.5))],
+               dev_rows_direct_sub=direct_sub.tolist(), dev_rows_direct_rot=direct_rot.tolist(),
+               loop_s=[subs[k]["loop_s"] for k in pairs])
+    out["decision"] = None
+    save_result(f"bedsub{sub}", out)
+    bs, br = np.array(out["basal_sub"]), np.array(out["basal_rot"])
+    print(f"elastic bed ({sub} substrate rows) vs rotating bed, paired seeds {pairs}:")
+    print(f"  basal layer / interior law: elastic {bs.mean():.3f} +- {bs.std(ddof=1) / np.sqrt(P):.3f}, "
+          f"rotating {br.mean():.3f} +- {br.std(ddof=1) / np.sqrt(P):.3f}; paired difference "
+          f"{(bs - br).mean():+.3f} +- {(bs - br).std(ddof=1) / np.sqrt(P):.3f}")
+    print(f"  u_s elastic / rotating per seed: {', '.join(f'{v:.3f}' for v in out['surface_ratio_sub_over_rot'])}; "
+          f"bed-row velocity / u_s: {', '.join(f'{v:.1e}' for v in out['u_bed_over_us'])}")
+    print("  signed dev by row (%), paired estimate:", " ".join(f"{100 * v:.1f}" for v in est[:12]), "...",
+          " ".join(f"{100 * v:.1f}" for v in est[-3:]))
+    print("  direct (paired seeds only): elastic", " ".join(f"{100 * v:.1f}" for v in direct_sub[:8]),
+          "| rotating", " ".join(f"{100 * v:.1f}" for v in direct_rot[:8]))
+    out["decision"] = decide(out["max_paired"], out["max_paired_se"], f"elastic bed ({sub} rows), plain Nye",
+                             out["row_paired"])
+    save_result(f"bedsub{sub}", out)
     return out
 
 
