@@ -191,7 +191,7 @@ def rows_output(nx, every, fname="rows.dat"):
     return (f"variable row atom floor((id-1)/{nx})+1\n"
             "compute rows all chunk/atom v_row nchunk once ids once compress no\n"
             "compute com all com/chunk rows\n"
-            f"fix rowx all ave/time {every} 1 {every} c_com[1] mode vector file {fname}\n")
+            f"fix rowx all ave/time {every} 1 {every} c_com[1] mode vector file {fname} format \" %.12g\"\n")
 
 
 def creep_deck(p: Params, lat, tau, steps, thermo_every=200, maxbeams=None, gmax=0.05, rows_every=None):

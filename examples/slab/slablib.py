@@ -200,15 +200,26 @@ def run(s: Slab, workdir):
     t0 = time.time()
     out = run_deck(d, workdir, lat, timeout=7200)
     wall = time.time() - t0
+    return analyse(s, workdir, out, wall, lat, geo)
+
+
+def analyse(s: Slab, workdir, out=None, wall=None, lat=None, geo=None):
+    """Profile, fits and counts of a finished run in workdir (out: its screen output; default
+    workdir/log.lammps, so a stored run can be analysed again).  Returns (result dict, thermo)."""
+    p = params(s)
+    if lat is None:
+        lat = make_lattice(p)
+        geo = geometry(s, lat)
+    if out is None:
+        out = Path(workdir) / "log.lammps"
     th = thermo_table(out)
     add_rows(th, Path(workdir) / "rows.dat", s.ny + s.sub_rows, p.dt)
     b = s.sub_rows
     if b:      # rows of the substrate off; the bed row is row 0, velocities relative to it
         ub, _ = velocities({"v_t": th["v_t"], "v_x0": th[f"v_x{b}"]}, s.t0)
+        xs = {k: th.pop(f"v_x{k}") for k in range(s.ny + b)}
         for k in range(s.ny):
-            th[f"v_x{k}"] = th[f"v_x{k + b}"] - th[f"v_x{b}"]
-        for k in range(s.ny, s.ny + b):
-            del th[f"v_x{k}"]
+            th[f"v_x{k}"] = xs[k + b] - xs[b]
     u, e = velocities(th, s.t0)
     u_cal, tau = predicted(geo, 2 * A_CAL, N_CAL)
     u_fitlaw, _ = predicted(geo, PREF_FIT, N_FIT)
@@ -237,7 +248,7 @@ def run(s: Slab, workdir):
         beams0=float(th["c_beams[3]"][0]), beams_end=float(th["c_beams[3]"][-1]),
         beams_min=float(th["c_beams[3]"].min()), beams_max=float(th["c_beams[3]"].max()),
         ymax0=float(th["v_ymax"][0]), ymax_end=float(th["v_ymax"][-1]),
-        loop_s=loop_time(out), wall_s=wall, natoms=len(lat["x"]),
+        loop_s=loop_time(out), wall_s=float("nan") if wall is None else wall, natoms=len(lat["x"]),
         steps=int(round(s.T / p.dt)))
     if b:
         res.update(u_bed=float(ub[0]), natoms_slab=s.nx * s.ny)

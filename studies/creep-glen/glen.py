@@ -246,8 +246,8 @@ def decades_analysis(tag):
     windows, checks = {}, {}
     for name, (lo, hi) in DEC_WINDOWS.items():
         sel = [r for r in rows if lo * (1 - 1e-9) <= r["tau"] <= hi * (1 + 1e-9)]
-        if len(sel) < 3:
-            continue
+        if len(sel) < 3 or abs(sel[0]["tau"] / lo - 1) > 1e-6 or abs(sel[-1]["tau"] / hi - 1) > 1e-6:
+            continue            # window not covered by the levels run
         tau = np.array([r["tau"] for r in sel])
         y = np.array([r["rate"] / r["nu0"] for r in sel])
         e = np.array([r["err"] / r["nu0"] for r in sel])
@@ -267,7 +267,7 @@ def decades_analysis(tag):
                   f"(max {100 * max(bf):.2f} % of the creep breaks of a level)"))
     res["windows"] = windows
     first_brittle = next((r["tau"] for r in rows if r["brittle"] > 0), None)
-    law = windows.get("low", windows.get("main"))["fit"]
+    law = (windows.get("low") or windows["main"])["fit"]
     ends = []
     top = d.get(tag + "_top")
     above = sorted(top["rows"], key=lambda r: r["tau"]) if top else []
@@ -472,7 +472,12 @@ def main():
             decades_analysis(k)
         return
     if a.decades:
-        decades(a.m, top=DEC_TOP if a.m == 1 else None, **({"T": a.T} if a.T != 4000.0 else {}),
+        # m = 0, 2: the main window only (no level below it, no levels above the range)
+        dtaus = DEC_TAUS if a.m == 1 else DEC_TAUS[1:]
+        if a.taus != ",".join(map(str, TAUS)):
+            dtaus = [float(v) for v in a.taus.split(",")]
+        decades(a.m, top=DEC_TOP if a.m == 1 else None, taus=dtaus,
+                **({"T": a.T} if a.T != 4000.0 else {}),
                 **({"nx": a.nx} if a.nx else {}), **({"ny": a.ny} if a.ny else {}),
                 **({"tag": a.tag} if a.tag else {}))
         return

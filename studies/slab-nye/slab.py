@@ -31,7 +31,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 # the scene library stays with the example it generates (examples/slab)
 sys.path.insert(0, str(HERE.parents[1] / "examples" / "slab"))
-from slablib import Slab, compare_interior, deviations, interior_calibration, run  # noqa: E402
+from slablib import Slab, analyse, compare_interior, deviations, interior_calibration, run  # noqa: E402
 
 RESULTS = HERE / "results.json"
 CREEP_RESULTS = HERE.parent / "creep-glen" / "results.json"
@@ -77,12 +77,23 @@ def main():
     ap.add_argument("--seeds", action="store_true",
                     help="seed statistics with a bootstrap over slab and calibration seeds (no runs)")
     ap.add_argument("--nboot", type=int, default=20000, help="bootstrap resamples (--seeds)")
+    ap.add_argument("--reanalyse", type=str, default=None, metavar="TAG",
+                    help="analyse the stored run runs/TAG again (results.json[slab_TAG]; no run)")
     ap.add_argument("--bed-substrate", action="store_true",
                     help="elastic bed (--sub-rows runs) against the rotating bed, paired by seed (no runs; "
                          "results.json[bedsub<SUB>], SUB from --sub-rows, default 4)")
     a = ap.parse_args()
     if a.seeds:
         seed_statistics(ny=a.ny if a.ny != 16 else 48, nboot=a.nboot)
+        return
+    if a.reanalyse:
+        key = f"slab_{a.reanalyse}"
+        old = load_results()[key]
+        s = Slab(**old["slab"])
+        res, _ = analyse(s, HERE / "runs" / a.reanalyse)
+        res["wall_s"] = old["wall_s"]
+        save_result(key, res)
+        print(f"{a.reanalyse}: reanalysed, u_s/Nye(A_cal) = {res['surface_ratio_cal']:.3f}")
         return
     if a.bed_substrate:
         bed_substrate(ny=a.ny if a.ny != 16 else 48, sub=a.sub_rows or 4, nboot=a.nboot)
@@ -347,8 +358,33 @@ def seed_statistics(ny=48, nx=24, nboot=20000, rng_seed=12345):
           f"max dev {100 * f['max']:.2f} % (row {f['row']}) +- {100 * f['boot_max']['se']:.2f} % "
           f"[{100 * f['boot_max']['p2_5']:.1f}, {100 * f['boot_max']['p97_5']:.1f}] %, "
           f"P(max < 5 %) = {f['boot_max']['p_below_0p05']:.2f}; rms {100 * f['rms']:.2f} %")
-    decide(n["max"], n["boot_max"]["se"], "rotating bed, plain Nye", n["row"])
+    out["decision"] = decide(n["max"], n["boot_max"]["se"], "rotating bed, plain Nye", n["row"])
+    ab = big_block_A()
+    if ab is not None:          # sensitivity: the same profile against Nye for the tall block's A
+        p_big = np.concatenate([[0.0], np.cumsum(2 * ab["A3"] * T.mean(0))])
+        dv = deviations(u, p_big)
+        out["nye_big_block"] = dict(dv, A3=ab["A3"], A3_err_rel=ab["A3_err_rel"], taus=ab["taus"])
+        print(f"sensitivity: Nye for the 128 x 80 block's interior A = {ab['A3']:.5f} (n = 3, tau "
+              f"{ab['taus'][0]:g}..{ab['taus'][-1]:g}, as nu0 = 0.3): u_s/Nye = {dv['surface_ratio']:.3f}, "
+              f"max dev {100 * dv['max']:.2f} % (row {dv['row']})")
+    save_result("seeds", out)
     return out
+
+
+def big_block_A(tmax=0.1, nu0=0.3):
+    """A (n = 3 fixed) of the interior layers of the 128 x 80 block of glen.py --decades (m = 1,
+    scaled nu0: rate / nu0 times nu0 = 0.3, the slab's; quasi-static) over the levels tau <= tmax,
+    i.e. the slab's stress range; None without that run."""
+    r = load_results(CREEP_RESULTS).get("decades_m1")
+    if r is None:
+        return None
+    from creeplib import a_fixed_n
+    rows = [x for x in r["rows"] if x["tau"] <= tmax and x["tau"] >= 0.02]
+    tau = [x["tau"] for x in rows]
+    y = [nu0 * x["layers"]["1_1"]["interior"] / x["nu0"] for x in rows]
+    e = [nu0 * x["layers"]["1_1"]["interior_err"] / x["nu0"] for x in rows]
+    f = a_fixed_n(tau, y, e)
+    return dict(A3=f["A"], A3_err_rel=f["A_err_rel"], taus=tau)
 
 
 SE_TARGET = 0.01      # issue 16 item 3: standard error of the max deviation below 1 %
@@ -418,6 +454,10 @@ def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
     boot = np.array([estimate(rng.integers(0, R, R), rng.integers(0, P, P), rng.integers(0, C, C))
                      for _ in range(nboot)])
     bmax = np.abs(boot).max(1)
+    # the bed's own effect: paired difference of the deviation profiles (elastic - rotating)
+    diff = dev(US, TS, A.mean()) - dev(UP, TP, A.mean())
+    per_pair = np.array([dev(US[[i]], TS[[i]], A.mean()) - dev(UP[[i]], TP[[i]], A.mean()) for i in range(P)])
+    diff_se = per_pair.std(0, ddof=1) / np.sqrt(P) if P > 1 else np.full_like(diff, np.nan)
     h = float(rot[pairs[0]]["z"][1] - rot[pairs[0]]["z"][0])
     basal = lambda r: float((r["u"][1] / h) / (2 * A.mean() * r["tau_layers"][0] ** 3))  # noqa: E731
     direct_sub = dev(US, TS, A.mean())
@@ -431,6 +471,7 @@ def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
                max_paired_se=float(bmax.std(ddof=1)),
                max_paired_p=[float(np.percentile(bmax, 2.5)), float(np.percentile(bmax, 97.5))],
                dev_rows_direct_sub=direct_sub.tolist(), dev_rows_direct_rot=direct_rot.tolist(),
+               dev_rows_diff=diff.tolist(), dev_rows_diff_se=diff_se.tolist(),
                loop_s=[subs[k]["loop_s"] for k in pairs])
     out["decision"] = None
     save_result(f"bedsub{sub}", out)
@@ -443,6 +484,9 @@ def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
           f"bed-row velocity / u_s: {', '.join(f'{v:.1e}' for v in out['u_bed_over_us'])}")
     print("  signed dev by row (%), paired estimate:", " ".join(f"{100 * v:.1f}" for v in est[:12]), "...",
           " ".join(f"{100 * v:.1f}" for v in est[-3:]))
+    print("  elastic - rotating, paired (% of u_s), rows 1-6:", " ".join(
+        f"{100 * v:+.2f}+-{100 * e:.2f}" for v, e in zip(diff[:6], diff_se[:6])), "; surface",
+          f"{100 * diff[-1]:+.2f}+-{100 * diff_se[-1]:.2f}")
     print("  direct (paired seeds only): elastic", " ".join(f"{100 * v:.1f}" for v in direct_sub[:8]),
           "| rotating", " ".join(f"{100 * v:.1f}" for v in direct_rot[:8]))
     out["decision"] = decide(out["max_paired"], out["max_paired_se"], f"elastic bed ({sub} rows), plain Nye",

@@ -40,6 +40,8 @@ f1 = 0.54 of the interior rate):
 - with that floor layer in the prediction, u_s within 15 % of it (0.927 here,
   0.914 at T = 4000; without the floor factor 0.828 here, outside).
 The discrete profile and deviation helpers are checked on exact cases.
+The elastic bed (issue 16 item 3; slablib.Slab.sub_rows) keeps the basal layer's deficit
+(test_elastic_bed_keeps_the_basal_boundary_layer).
 """
 
 import sys
@@ -108,3 +110,34 @@ def test_basal_layer_matches_calibration_floor_layer(slab):
           c["basal_rate_over_interior_law"], c["cal"])
     assert abs(c["basal_rate_over_interior_law"] / c["cal"]["f1"] - 1.0) < 0.15, c
     assert abs(c["nye_int_n3_floor1"]["surface_ratio"] - 1.0) < 0.15, c["nye_int_n3_floor1"]["surface_ratio"]
+
+
+@pytest.fixture(scope="module")
+def slab_elastic_bed(tmp_path_factory):
+    """The same slab (N = 15, same lattice rows) on an elastic bed: 4 rows of the same lattice
+    below the bed row (slablib.Slab.sub_rows), the lowest frozen, none of their beams creeping."""
+    s = Slab(nx=24, ny=16, tau_b=0.1, T=2500.0, t0=200.0, thermo_every=1000, sub_rows=4)
+    res, _ = run(s, tmp_path_factory.mktemp("slab_sub"))
+    print({k: res[k] for k in ("surface_ratio_cal", "u_bed", "natoms", "natoms_slab", "loop_s")})
+    return res
+
+
+def test_elastic_bed_keeps_the_basal_boundary_layer(slab, slab_elastic_bed):
+    """issue 16 item 3: the basal layer's deficit is not the bed's positional constraint.  With an
+    elastic, movable bed row the bed row stays put on average (|u_bed| < 1 % of u_s, a no-slip
+    bed; measured 0.6 %) and the basal layer creeps about as slowly as on the frozen bed (ratio
+    to the frozen bed's within 0.75-1.35; measured 0.595 / 0.508 = 1.17 here, the rotating bed's
+    gain; at N = 47 two paired seeds give 0.555 against 0.558 for the rotating bed), still below
+    0.8 of the interior law: a boundary layer of creep next to non-creeping material, not the
+    bed row's positional constraint (studies/slab-nye/README.md).  46 s loop on the loaded
+    machine (load 6), 97 s for this and the frozen-bed fixture together."""
+    cal = interior_calibration()
+    ce, cf = compare_interior(slab_elastic_bed, cal), compare_interior(slab, cal)
+    be, bf = ce["basal_rate_over_interior_law"], cf["basal_rate_over_interior_law"]
+    print(f"basal layer / interior law: elastic bed {be:.3f}, frozen bed {bf:.3f}; "
+          f"u_bed/u_s {slab_elastic_bed['u_bed'] / slab_elastic_bed['u'][-1]:.2e}")
+    assert slab_elastic_bed["natoms"] == slab_elastic_bed["natoms_slab"] + 4 * 24
+    assert abs(slab_elastic_bed["u_bed"]) < 0.01 * slab_elastic_bed["u"][-1]
+    assert slab_elastic_bed["brittle"] == 0
+    assert 0.75 < be / bf < 1.35, (be, bf)
+    assert be < 0.8, be
