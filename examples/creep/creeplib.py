@@ -51,6 +51,7 @@ class Params:
     creep_seed: int = 4711
     bed_rotate: bool = False     # frozen floor row: positions fixed, rotation free (bed_lines)
     sub_rows: int = 0            # rows of an elastic substrate prepended below row 0 (make_lattice)
+    rough_row0: bool = False     # row 0 keeps its y jitter (not flat; the slab's rough bed)
     extra: dict = field(default_factory=dict)
 
 
@@ -70,7 +71,7 @@ def make_lattice(p: Params):
     p.sub_rows = b > 0: b more rows of the same lattice below (a substrate; the
     slab's elastic bed, slablib), drawn from their own random stream (seed +
     100003) so that rows b .. b + ny - 1 are the rows 0 .. ny - 1 of the lattice
-    without substrate (same jitter, row b flat like the old row 0); the bottom
+    without substrate (same jitter, row b flat like the old row 0 unless p.rough_row0); the bottom
     row is flat, type 2; the whole lattice has b + ny rows, H its full height.
     """
     rng = np.random.default_rng(p.seed)
@@ -78,7 +79,8 @@ def make_lattice(p: Params):
     b = p.sub_rows
     x = np.array([[(i + 0.5 * (j % 2)) * a, j * h] for j in range(p.ny) for i in range(p.nx)])
     x += rng.uniform(-p.jitter, p.jitter, x.shape)
-    x[: p.nx, 1] = 0.0                               # flat floor and platen rows
+    if not p.rough_row0:
+        x[: p.nx, 1] = 0.0                           # flat floor and platen rows
     x[-p.nx:, 1] = (p.ny - 1) * h
     if b:
         rs = np.random.default_rng(p.seed + 100003)

@@ -56,11 +56,14 @@ class Slab:
     sub_rows: int = 0         # elastic bed: this many rows of the same lattice below the bed row
                               # (the bottom one frozen; they do not creep); the bed row (z = 0)
                               # then moves and rotates, bonded to the substrate (see deck)
+    rough_bed: bool = False   # the bed row keeps the lattice's y jitter (else flat)
+    sub_tether: float = 0.0   # > 0: the substrate creeps like the slab, its discs (bed row included)
+                              # tied to their sites by springs of this stiffness (fix spring/self)
 
 
 def params(s: Slab) -> Params:
     return Params(nx=s.nx, ny=s.ny, nu0=s.nu0, m=1.0, seed=s.seed, ramp=s.ramp, bed_rotate=s.bed_rotate,
-                  sub_rows=s.sub_rows)
+                  sub_rows=s.sub_rows, rough_row0=s.rough_bed)
 
 
 def geometry(s: Slab, lat):
@@ -91,7 +94,12 @@ def deck(s: Slab, lat, geo):
     b = s.sub_rows
     if b and s.bed_rotate:
         raise ValueError("sub_rows and bed_rotate exclude each other (the elastic bed row rotates anyway)")
-    if b:
+    if b and s.sub_tether > 0:     # creeping substrate held in place by springs
+        groups = (f"group slab id > {(b + 1) * s.nx}\n"
+                  f"group tethered id <> {s.nx + 1} {(b + 1) * s.nx}\n"
+                  f"fix tether tethered spring/self {s.sub_tether!r} xy\n")
+        grav, creep_group = "slab", "mobile"
+    elif b:
         groups = (f"group slab id > {(b + 1) * s.nx}\n"
                   f"group creepers id > {b * s.nx}\n")
         grav, creep_group = "slab", "creepers"

@@ -77,8 +77,16 @@ def main():
     ap.add_argument("--seeds", action="store_true",
                     help="seed statistics with a bootstrap over slab and calibration seeds (no runs)")
     ap.add_argument("--nboot", type=int, default=20000, help="bootstrap resamples (--seeds)")
+    ap.add_argument("--sub-tether", type=float, default=0.0,
+                    help="with --sub-rows: the substrate creeps too, its discs held by springs of this "
+                         "stiffness (tag suffix t<K>)")
+    ap.add_argument("--rough-bed", action="store_true",
+                    help="the bed row keeps its y jitter, not flat (tag suffix r)")
     ap.add_argument("--reanalyse", type=str, default=None, metavar="TAG",
                     help="analyse the stored run runs/TAG again (results.json[slab_TAG]; no run)")
+    ap.add_argument("--bed-variant", type=str, default=None, metavar="SUFFIX",
+                    help="with --bed-substrate: the variant's tag suffix (bedsub4, bedsub4t100, bedsub4r, "
+                         "bedrotr; default bedsub<SUB>)")
     ap.add_argument("--bed-substrate", action="store_true",
                     help="elastic bed (--sub-rows runs) against the rotating bed, paired by seed (no runs; "
                          "results.json[bedsub<SUB>], SUB from --sub-rows, default 4)")
@@ -96,7 +104,7 @@ def main():
         print(f"{a.reanalyse}: reanalysed, u_s/Nye(A_cal) = {res['surface_ratio_cal']:.3f}")
         return
     if a.bed_substrate:
-        bed_substrate(ny=a.ny if a.ny != 16 else 48, sub=a.sub_rows or 4, nboot=a.nboot)
+        bed_substrate(ny=a.ny if a.ny != 16 else 48, sub=a.sub_rows or 4, nboot=a.nboot, suffix=a.bed_variant)
         return
     if a.variants:
         variants()
@@ -107,9 +115,9 @@ def main():
         return
     if not a.report:
         s = Slab(nx=a.nx, ny=a.ny, tau_b=a.tau_b, T=a.T, t0=a.t0, seed=a.seed, bed_rotate=a.bed_rotate,
-                 sub_rows=a.sub_rows)
+                 sub_rows=a.sub_rows, sub_tether=a.sub_tether, rough_bed=a.rough_bed)
         tag = (f"ny{a.ny}" + (f"_nx{a.nx}" if a.nx != 24 else "") + (f"_s{a.seed}" if a.seed != 1 else "")
-               + ("_bedrot" if a.bed_rotate else "") + (f"_bedsub{a.sub_rows}" if a.sub_rows else ""))
+               + ("_bedrot" if a.bed_rotate else "") + (f"_bedsub{a.sub_rows}" if a.sub_rows else "") + (f"t{a.sub_tether:g}" if a.sub_tether else "") + ("r" if a.rough_bed else ""))
         wd = HERE / "runs" / tag
         res, _ = run(s, wd)
         save_result(f"slab_{tag}", res)
@@ -177,7 +185,7 @@ def variants():
               f"f1(tau) = {', '.join(f'{v:.2f}' for v in c['f1'])}{extra}")
     groups = {}
     for _, r in matching(load_results(), "slab_ny*"):
-        bed = ("sub" if r["slab"].get("sub_rows", 0) else
+        bed = ("rough" if r["slab"].get("rough_bed", False) else "sub" if r["slab"].get("sub_rows", 0) else
                "rot" if r["slab"].get("bed_rotate", False) else "frozen")
         if bed in cals:
             groups.setdefault((r["ny"], r["nx"], bed), []).append(r)
@@ -406,7 +414,7 @@ def decide(value, se, what, row=None):
     return dict(se_ok=bool(se_ok), decided=bool(decided), below=bool(decided and z < 0), z=float(z))
 
 
-def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
+def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321, suffix=None):
     """The elastic bed (slab.py --sub-rows SUB: SUB rows of the same lattice below the bed row,
     not creeping) against the rotating bed, paired by lattice seed (the slab rows of a seed are
     the same lattice in both).  For the paired seeds: basal-layer rate / interior law and the
@@ -423,10 +431,11 @@ def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
     d = load_results()
     rot = {r["slab"]["seed"]: r for _, r in matching(d, f"slab_ny{ny}*_bedrot")
            if r["nx"] == nx and r["slab"]["seed"] not in cal_seeds}
-    subs = {r["slab"]["seed"]: r for _, r in matching(d, f"slab_ny{ny}*_bedsub{sub}") if r["nx"] == nx}
+    suffix = suffix or f"bedsub{sub}"
+    subs = {r["slab"]["seed"]: r for _, r in matching(d, f"slab_ny{ny}_s*_{suffix}") if r["nx"] == nx}
     pairs = sorted(set(rot) & set(subs))
     if not pairs:
-        print(f"no paired runs (slab_ny{ny}_s*_bedsub{sub} and _bedrot)")
+        print(f"no paired runs (slab_ny{ny}_s*_{suffix} and _bedrot)")
         return None
     allrot = sorted(rot)
 
@@ -462,9 +471,9 @@ def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
     basal = lambda r: float((r["u"][1] / h) / (2 * A.mean() * r["tau_layers"][0] ** 3))  # noqa: E731
     direct_sub = dev(US, TS, A.mean())
     direct_rot = dev(UP, TP, A.mean())
-    out = dict(ny=ny, nx=nx, sub_rows=sub, pairs=pairs, rot_seeds=allrot, cal_seeds=cal_seeds, A3_mean=float(A.mean()),
+    out = dict(ny=ny, nx=nx, variant=suffix, pairs=pairs, rot_seeds=allrot, cal_seeds=cal_seeds, A3_mean=float(A.mean()),
                basal_sub=[basal(subs[k]) for k in pairs], basal_rot=[basal(rot[k]) for k in pairs],
-               u_bed_over_us=[subs[k]["u_bed"] / subs[k]["u"][-1] for k in pairs],
+               u_bed_over_us=[subs[k].get("u_bed", 0.0) / subs[k]["u"][-1] for k in pairs],
                surface_ratio_sub_over_rot=[subs[k]["u"][-1] / rot[k]["u"][-1] for k in pairs],
                dev_rows_paired=est.tolist(), dev_rows_paired_se=boot.std(0, ddof=1).tolist(),
                max_paired=float(np.abs(est).max()), row_paired=int(np.argmax(np.abs(est))) + 1,
@@ -474,24 +483,23 @@ def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321):
                dev_rows_diff=diff.tolist(), dev_rows_diff_se=diff_se.tolist(),
                loop_s=[subs[k]["loop_s"] for k in pairs])
     out["decision"] = None
-    save_result(f"bedsub{sub}", out)
+    save_result(f"bed_{suffix}", out)
     bs, br = np.array(out["basal_sub"]), np.array(out["basal_rot"])
-    print(f"elastic bed ({sub} substrate rows) vs rotating bed, paired seeds {pairs}:")
-    print(f"  basal layer / interior law: elastic {bs.mean():.3f} +- {bs.std(ddof=1) / np.sqrt(P):.3f}, "
-          f"rotating {br.mean():.3f} +- {br.std(ddof=1) / np.sqrt(P):.3f}; paired difference "
-          f"{(bs - br).mean():+.3f} +- {(bs - br).std(ddof=1) / np.sqrt(P):.3f}")
+    print(f"bed variant {suffix} vs rotating bed, paired seeds {pairs}:")
+    print(f"  basal layer / interior law: variant {bs.mean():.3f}, rotating {br.mean():.3f}; paired difference "
+          f"{(bs - br).mean():+.3f} +- {(bs - br).std(ddof=1) / np.sqrt(P) if P > 1 else float('nan'):.3f}")
     print(f"  u_s elastic / rotating per seed: {', '.join(f'{v:.3f}' for v in out['surface_ratio_sub_over_rot'])}; "
           f"bed-row velocity / u_s: {', '.join(f'{v:.1e}' for v in out['u_bed_over_us'])}")
     print("  signed dev by row (%), paired estimate:", " ".join(f"{100 * v:.1f}" for v in est[:12]), "...",
           " ".join(f"{100 * v:.1f}" for v in est[-3:]))
-    print("  elastic - rotating, paired (% of u_s), rows 1-6:", " ".join(
+    print("  variant - rotating, paired (% of u_s), rows 1-6:", " ".join(
         f"{100 * v:+.2f}+-{100 * e:.2f}" for v, e in zip(diff[:6], diff_se[:6])), "; surface",
           f"{100 * diff[-1]:+.2f}+-{100 * diff_se[-1]:.2f}")
-    print("  direct (paired seeds only): elastic", " ".join(f"{100 * v:.1f}" for v in direct_sub[:8]),
+    print("  direct (paired seeds only): variant", " ".join(f"{100 * v:.1f}" for v in direct_sub[:8]),
           "| rotating", " ".join(f"{100 * v:.1f}" for v in direct_rot[:8]))
-    out["decision"] = decide(out["max_paired"], out["max_paired_se"], f"elastic bed ({sub} rows), plain Nye",
+    out["decision"] = decide(out["max_paired"], out["max_paired_se"], f"bed {suffix}, plain Nye",
                              out["row_paired"])
-    save_result(f"bedsub{sub}", out)
+    save_result(f"bed_{suffix}", out)
     return out
 
 
