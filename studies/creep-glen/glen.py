@@ -207,7 +207,7 @@ DEC_WINDOWS = {"main": (0.0025, 0.25), "low": (0.00079, 0.079)}
 DEC_TOP = [0.32, 0.4, 0.5, 0.63]         # above the range (m = 1 only): where the rate leaves the law
 DEC_T = 300.0                            # run time per level (steady window t = 100 .. 300 or to gamma = GMAX)
 DEC_NU = 0.005                           # mean event rate per beam at every level (scaled nu0)
-DEC_TOL = 0.1                            # PASS: |n - (2m + 1)| <= DEC_TOL
+DEC_TOL = 0.1                            # PASS: |n - (2m + 1)| <= DEC_TOL and its standard error <= DEC_TOL
 DEC_DEPART = 0.10                        # the range ends where |rate / law - 1| > 10 %
 DEC_BRITTLE = 0.01                       # ... or brittle breaks exceed 1 % of the creep breaks
 
@@ -260,7 +260,8 @@ def decades_analysis(tag):
                              brittle=[r["brittle"] for r in sel], brittle_fraction=bf,
                              residuals=(y / (f["A"] * tau ** f["n"]) - 1).tolist())
         checks[f"n_{name}"] = dict(
-            ok=bool(abs(f["n"] - want) <= DEC_TOL and tau.max() / tau.min() >= 100 * (1 - 1e-6)),
+            ok=bool(abs(f["n"] - want) <= DEC_TOL and f["n_err"] <= DEC_TOL
+                    and tau.max() / tau.min() >= 100 * (1 - 1e-6)),
             text=(f"window {lo:g} .. {hi:g} ({tau.max() / tau.min():.0f}x, {len(sel)} levels): n = {f['n']:.3f} "
                   f"+- {f['n_err']:.3f} (want {want:g} +- {DEC_TOL}; chi2 {f['chi2']:.1f}/{f['dof']}); interior "
                   f"layers n = {fi['n']:.3f} +- {fi['n_err']:.3f}; brittle breaks {sum(windows[name]['brittle'])} "
@@ -288,6 +289,38 @@ def decades_analysis(tag):
     RESULTS.write_text(json.dumps(dict(sorted(d.items())), indent=1) + "\n")
     print_decades(res)
     return res
+
+
+def plot_decades(results, out):
+    """glen_decades.png: rate / nu0 against tau for each decades series (filled: the range,
+    open: above it; brittle-failed levels at the top without a rate are left out), with the
+    main-window fit."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    top = load_results()
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for res, mk in zip(results, "osd"):
+        tau = np.array([r["tau"] for r in res["rows"]])
+        y = np.array([r["rate"] / r["nu0"] for r in res["rows"]])
+        f = res["windows"]["main"]["fit"]
+        h = ax.plot(tau, y, mk, ms=5, label=f"m = {res['m']:g}: n = {f['n']:.3f} ± {f['n_err']:.3f} (0.0025–0.25)")
+        tt = np.geomspace(tau.min(), tau.max(), 50)
+        ax.plot(tt, f["A"] * tt ** f["n"], "-", lw=0.8, color=h[0].get_color())
+        t2 = top.get(res["tag"] + "_top")
+        if t2:
+            ok = [r for r in t2["rows"] if np.isfinite(r["rate"])]
+            ax.plot([r["tau"] for r in ok], [r["rate"] / r["nu0"] for r in ok], mk, mfc="none",
+                    color=h[0].get_color(), ms=5)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"shear stress $\tau$")
+    ax.set_ylabel(r"$\dot\gamma/\nu_0$ (scaled $\nu_0$, 10 240 discs)")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
 
 
 def print_decades(res):
@@ -468,8 +501,9 @@ def main():
                          "levels above the range); results.json[decades_m<M>]")
     a = ap.parse_args()
     if a.decades and a.report:
-        for k in sorted(k for k in load_results() if k.startswith("decades_m") and not k.endswith("_top")):
-            decades_analysis(k)
+        res = [decades_analysis(k) for k in sorted(k for k in load_results()
+                                                   if k.startswith("decades_m") and not k.endswith("_top"))]
+        plot_decades(res, HERE / "glen_decades.png")
         return
     if a.decades:
         # m = 0, 2: the main window only (no level below it, no levels above the range)

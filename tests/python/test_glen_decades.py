@@ -14,7 +14,9 @@ Assertions (loose; the measured numbers of this test are in the study README):
 - no brittle break at any level of the range (all flow is creep);
 - above the range the model leaves the law: at tau = 0.5 (m = 1) brittle breaks
   appear (a brittle threshold that never acts would fail this).
-The seeds are fixed, so the outcome is deterministic.  About 35 s on one core.
+The seeds are fixed, so the outcome is deterministic.  Measured: n = 1.002 +- 0.024, 2.992 +-
+0.027, 5.022 +- 0.026; 59 brittle breaks at tau = 0.5; 72 s wall for the file on the shared
+machine at load 6 (about a third of a core).
 """
 
 import sys
