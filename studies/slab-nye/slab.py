@@ -366,6 +366,14 @@ def seed_statistics(ny=48, nx=24, nboot=20000, rng_seed=12345):
           f"max dev {100 * f['max']:.2f} % (row {f['row']}) +- {100 * f['boot_max']['se']:.2f} % "
           f"[{100 * f['boot_max']['p2_5']:.1f}, {100 * f['boot_max']['p97_5']:.1f}] %, "
           f"P(max < 5 %) = {f['boot_max']['p_below_0p05']:.2f}; rms {100 * f['rms']:.2f} %")
+    # per-layer rates / law of the seed-mean profile (layer k between rows k-1 and k), bootstrap SE
+    def layer_ratio(iu, ia):
+        return np.diff(U[iu].mean(0)) / (2 * A[ia].mean() * T[iu].mean(0))
+    lr = layer_ratio(np.arange(S), np.arange(C))
+    lr_b = np.array([layer_ratio(rng.integers(0, S, S), rng.integers(0, C, C)) for _ in range(2000)])
+    out["layer_over_law"] = lr.tolist()
+    out["layer_over_law_se"] = lr_b.std(0, ddof=1).tolist()
+    print("  layer rate / law, layers 1-8:", " ".join(f"{v:.3f}+-{e:.3f}" for v, e in zip(lr[:8], lr_b.std(0, ddof=1)[:8])))
     out["decision"] = decide(n["max"], n["boot_max"]["se"], "rotating bed, plain Nye", n["row"])
     ab = big_block_A()
     if ab is not None:          # sensitivity: the same profile against Nye for the tall block's A
