@@ -31,7 +31,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 # the scene library stays with the example it generates (examples/slab)
 sys.path.insert(0, str(HERE.parents[1] / "examples" / "slab"))
-from slablib import Slab, compare_interior, deviations, interior_calibration, run  # noqa: E402
+from slablib import Slab, analyse, compare_interior, deviations, interior_calibration, run  # noqa: E402
 
 RESULTS = HERE / "results.json"
 CREEP_RESULTS = HERE.parent / "creep-glen" / "results.json"
@@ -66,6 +66,9 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--bed-rotate", action="store_true",
                     help="bed row: positions fixed, rotation free (tag suffix _bedrot)")
+    ap.add_argument("--sub-rows", type=int, default=0,
+                    help="elastic bed: rows of the same lattice below the bed row (slablib.Slab.sub_rows; "
+                         "tag suffix _bedsub<B>)")
     ap.add_argument("--variants", action="store_true",
                     help="tables of the bed-condition and seed variants (no runs)")
     ap.add_argument("--report", action="store_true", help="only plot the stored results")
@@ -74,9 +77,34 @@ def main():
     ap.add_argument("--seeds", action="store_true",
                     help="seed statistics with a bootstrap over slab and calibration seeds (no runs)")
     ap.add_argument("--nboot", type=int, default=20000, help="bootstrap resamples (--seeds)")
+    ap.add_argument("--sub-tether", type=float, default=0.0,
+                    help="with --sub-rows: the substrate creeps too, its discs held by springs of this "
+                         "stiffness (tag suffix t<K>)")
+    ap.add_argument("--rough-bed", action="store_true",
+                    help="the bed row keeps its y jitter, not flat (tag suffix r)")
+    ap.add_argument("--reanalyse", type=str, default=None, metavar="TAG",
+                    help="analyse the stored run runs/TAG again (results.json[slab_TAG]; no run)")
+    ap.add_argument("--bed-variant", type=str, default=None, metavar="SUFFIX",
+                    help="with --bed-substrate: the variant's tag suffix (bedsub4, bedsub4t100, bedsub4r, "
+                         "bedrotr; default bedsub<SUB>)")
+    ap.add_argument("--bed-substrate", action="store_true",
+                    help="elastic bed (--sub-rows runs) against the rotating bed, paired by seed (no runs; "
+                         "results.json[bedsub<SUB>], SUB from --sub-rows, default 4)")
     a = ap.parse_args()
     if a.seeds:
         seed_statistics(ny=a.ny if a.ny != 16 else 48, nboot=a.nboot)
+        return
+    if a.reanalyse:
+        key = f"slab_{a.reanalyse}"
+        old = load_results()[key]
+        s = Slab(**old["slab"])
+        res, _ = analyse(s, HERE / "runs" / a.reanalyse)
+        res["wall_s"] = old["wall_s"]
+        save_result(key, res)
+        print(f"{a.reanalyse}: reanalysed, u_s/Nye(A_cal) = {res['surface_ratio_cal']:.3f}")
+        return
+    if a.bed_substrate:
+        bed_substrate(ny=a.ny if a.ny != 16 else 48, sub=a.sub_rows or 4, nboot=a.nboot, suffix=a.bed_variant)
         return
     if a.variants:
         variants()
@@ -86,9 +114,10 @@ def main():
         report()
         return
     if not a.report:
-        s = Slab(nx=a.nx, ny=a.ny, tau_b=a.tau_b, T=a.T, t0=a.t0, seed=a.seed, bed_rotate=a.bed_rotate)
+        s = Slab(nx=a.nx, ny=a.ny, tau_b=a.tau_b, T=a.T, t0=a.t0, seed=a.seed, bed_rotate=a.bed_rotate,
+                 sub_rows=a.sub_rows, sub_tether=a.sub_tether, rough_bed=a.rough_bed)
         tag = (f"ny{a.ny}" + (f"_nx{a.nx}" if a.nx != 24 else "") + (f"_s{a.seed}" if a.seed != 1 else "")
-               + ("_bedrot" if a.bed_rotate else ""))
+               + ("_bedrot" if a.bed_rotate else "") + (f"_bedsub{a.sub_rows}" if a.sub_rows else "") + (f"t{a.sub_tether:g}" if a.sub_tether else "") + ("r" if a.rough_bed else ""))
         wd = HERE / "runs" / tag
         res, _ = run(s, wd)
         save_result(f"slab_{tag}", res)
@@ -156,7 +185,8 @@ def variants():
               f"f1(tau) = {', '.join(f'{v:.2f}' for v in c['f1'])}{extra}")
     groups = {}
     for _, r in matching(load_results(), "slab_ny*"):
-        bed = "rot" if r["slab"].get("bed_rotate", False) else "frozen"
+        bed = ("rough" if r["slab"].get("rough_bed", False) else "sub" if r["slab"].get("sub_rows", 0) else
+               "rot" if r["slab"].get("bed_rotate", False) else "frozen")
         if bed in cals:
             groups.setdefault((r["ny"], r["nx"], bed), []).append(r)
     out = []
@@ -336,6 +366,148 @@ def seed_statistics(ny=48, nx=24, nboot=20000, rng_seed=12345):
           f"max dev {100 * f['max']:.2f} % (row {f['row']}) +- {100 * f['boot_max']['se']:.2f} % "
           f"[{100 * f['boot_max']['p2_5']:.1f}, {100 * f['boot_max']['p97_5']:.1f}] %, "
           f"P(max < 5 %) = {f['boot_max']['p_below_0p05']:.2f}; rms {100 * f['rms']:.2f} %")
+    # per-layer rates / law of the seed-mean profile (layer k between rows k-1 and k), bootstrap SE
+    def layer_ratio(iu, ia):
+        return np.diff(U[iu].mean(0)) / (2 * A[ia].mean() * T[iu].mean(0))
+    lr = layer_ratio(np.arange(S), np.arange(C))
+    lr_b = np.array([layer_ratio(rng.integers(0, S, S), rng.integers(0, C, C)) for _ in range(2000)])
+    out["layer_over_law"] = lr.tolist()
+    out["layer_over_law_se"] = lr_b.std(0, ddof=1).tolist()
+    print("  layer rate / law, layers 1-8:", " ".join(f"{v:.3f}+-{e:.3f}" for v, e in zip(lr[:8], lr_b.std(0, ddof=1)[:8])))
+    out["decision"] = decide(n["max"], n["boot_max"]["se"], "rotating bed, plain Nye", n["row"])
+    ab = big_block_A()
+    if ab is not None:          # sensitivity: the same profile against Nye for the tall block's A
+        p_big = np.concatenate([[0.0], np.cumsum(2 * ab["A3"] * T.mean(0))])
+        dv = deviations(u, p_big)
+        out["nye_big_block"] = dict(dv, A3=ab["A3"], A3_err_rel=ab["A3_err_rel"], taus=ab["taus"])
+        print(f"sensitivity: Nye for the 128 x 80 block's interior A = {ab['A3']:.5f} (n = 3, tau "
+              f"{ab['taus'][0]:g}..{ab['taus'][-1]:g}, as nu0 = 0.3): u_s/Nye = {dv['surface_ratio']:.3f}, "
+              f"max dev {100 * dv['max']:.2f} % (row {dv['row']})")
+    save_result("seeds", out)
+    return out
+
+
+def big_block_A(tmax=0.1, nu0=0.3):
+    """A (n = 3 fixed) of the interior layers of the 128 x 80 block of glen.py --decades (m = 1,
+    scaled nu0: rate / nu0 times nu0 = 0.3, the slab's; quasi-static) over the levels tau <= tmax,
+    i.e. the slab's stress range; None without that run."""
+    r = load_results(CREEP_RESULTS).get("decades_m1")
+    if r is None:
+        return None
+    from creeplib import a_fixed_n
+    rows = [x for x in r["rows"] if x["tau"] <= tmax and x["tau"] >= 0.02]
+    tau = [x["tau"] for x in rows]
+    y = [nu0 * x["layers"]["1_1"]["interior"] / x["nu0"] for x in rows]
+    e = [nu0 * x["layers"]["1_1"]["interior_err"] / x["nu0"] for x in rows]
+    f = a_fixed_n(tau, y, e)
+    return dict(A3=f["A"], A3_err_rel=f["A_err_rel"], taus=tau)
+
+
+SE_TARGET = 0.01      # issue 16 item 3: standard error of the max deviation below 1 %
+DEV_TARGET = 0.03     # ... and is the deviation below 3 %?
+Z_DECIDE = 2.0        # decided when the estimate is more than 2 standard errors from DEV_TARGET
+
+
+def decide(value, se, what, row=None):
+    """PASS/FAIL lines of issue 16 item 3 for one estimate of the max deviation and its
+    bootstrap standard error; returns dict(se_ok, decided, below)."""
+    z = (value - DEV_TARGET) / se
+    se_ok, decided = se < SE_TARGET, abs(z) > Z_DECIDE
+    at = f" (row {row})" if row is not None else ""
+    print(f"{'PASS' if se_ok else 'FAIL'} slab {what}: standard error of the max deviation "
+          f"{100 * se:.2f} % (target < {100 * SE_TARGET:.0f} %)")
+    verdict = ("below" if z < 0 else "above") if decided else "undecided against"
+    print(f"{'PASS' if decided and z < 0 else 'FAIL'} slab {what}: max deviation {100 * value:.2f} %{at} "
+          f"+- {100 * se:.2f} %: {verdict} {100 * DEV_TARGET:.0f} % ({z:+.1f} standard errors)")
+    return dict(se_ok=bool(se_ok), decided=bool(decided), below=bool(decided and z < 0), z=float(z))
+
+
+def bed_substrate(ny=48, nx=24, sub=4, nboot=20000, rng_seed=54321, suffix=None):
+    """The elastic bed (slab.py --sub-rows SUB: SUB rows of the same lattice below the bed row,
+    not creeping) against the rotating bed, paired by lattice seed (the slab rows of a seed are
+    the same lattice in both).  For the paired seeds: basal-layer rate / interior law and the
+    signed deviation profiles of both beds (plain Nye, seed-mean interior A of the rotating-bed
+    calibration blocks, as in seed_statistics); the paired estimate of the elastic bed's
+    deviation over the whole rotating-bed ensemble, d_sub = d_rot(all seeds) + (d_sub - d_rot)(paired
+    seeds), with its max and a bootstrap standard error (rotating-bed seeds, pairs and
+    calibration blocks resampled independently).  results.json[bedsub<SUB>]."""
+    creep = load_results(CREEP_RESULTS)
+    cal_runs = [creep["interior_m1_bedrot"]] + [r for _, r in sorted(
+        matching(creep, "interior_m1_s*_bedrot"), key=lambda kr: _seed(kr[0]))]
+    cal_seeds = [CAL_SEED] + [_seed(k) for k, _ in matching(creep, "interior_m1_s*_bedrot")]
+    A = np.array([interior_calibration(r)["A3"] for r in cal_runs])
+    d = load_results()
+    rot = {r["slab"]["seed"]: r for _, r in matching(d, f"slab_ny{ny}*_bedrot")
+           if r["nx"] == nx and r["slab"]["seed"] not in cal_seeds}
+    suffix = suffix or f"bedsub{sub}"
+    subs = {r["slab"]["seed"]: r for _, r in matching(d, f"slab_ny{ny}_s*_{suffix}") if r["nx"] == nx}
+    pairs = sorted(set(rot) & set(subs))
+    if not pairs:
+        print(f"no paired runs (slab_ny{ny}_s*_{suffix} and _bedrot)")
+        return None
+    allrot = sorted(rot)
+
+    def arrays(rs):
+        U = np.array([r["u"] for r in rs])
+        T = np.array([(r["z"][1] - r["z"][0]) * np.asarray(r["tau_layers"]) ** 3 for r in rs])
+        return U, T
+
+    UR, TR = arrays([rot[k] for k in allrot])
+    UP, TP = arrays([rot[k] for k in pairs])
+    US, TS = arrays([subs[k] for k in pairs])
+
+    def dev(U, T, a):
+        u, t = U.mean(0), T.mean(0)
+        pr = np.concatenate([[0.0], np.cumsum(2 * a * t)])
+        return (u - pr)[1:] / u[-1]
+
+    def estimate(ir, ip, ia):
+        a = A[ia].mean()
+        return dev(UR[ir], TR[ir], a) + dev(US[ip], TS[ip], a) - dev(UP[ip], TP[ip], a)
+
+    R, P, C = len(allrot), len(pairs), len(A)
+    est = estimate(np.arange(R), np.arange(P), np.arange(C))
+    rng = np.random.default_rng(rng_seed)
+    boot = np.array([estimate(rng.integers(0, R, R), rng.integers(0, P, P), rng.integers(0, C, C))
+                     for _ in range(nboot)])
+    bmax = np.abs(boot).max(1)
+    # the bed's own effect: paired difference of the deviation profiles (elastic - rotating)
+    diff = dev(US, TS, A.mean()) - dev(UP, TP, A.mean())
+    per_pair = np.array([dev(US[[i]], TS[[i]], A.mean()) - dev(UP[[i]], TP[[i]], A.mean()) for i in range(P)])
+    diff_se = per_pair.std(0, ddof=1) / np.sqrt(P) if P > 1 else np.full_like(diff, np.nan)
+    h = float(rot[pairs[0]]["z"][1] - rot[pairs[0]]["z"][0])
+    basal = lambda r: float((r["u"][1] / h) / (2 * A.mean() * r["tau_layers"][0] ** 3))  # noqa: E731
+    direct_sub = dev(US, TS, A.mean())
+    direct_rot = dev(UP, TP, A.mean())
+    out = dict(ny=ny, nx=nx, variant=suffix, pairs=pairs, rot_seeds=allrot, cal_seeds=cal_seeds, A3_mean=float(A.mean()),
+               basal_sub=[basal(subs[k]) for k in pairs], basal_rot=[basal(rot[k]) for k in pairs],
+               u_bed_over_us=[subs[k].get("u_bed", 0.0) / subs[k]["u"][-1] for k in pairs],
+               surface_ratio_sub_over_rot=[subs[k]["u"][-1] / rot[k]["u"][-1] for k in pairs],
+               dev_rows_paired=est.tolist(), dev_rows_paired_se=boot.std(0, ddof=1).tolist(),
+               max_paired=float(np.abs(est).max()), row_paired=int(np.argmax(np.abs(est))) + 1,
+               max_paired_se=float(bmax.std(ddof=1)),
+               max_paired_p=[float(np.percentile(bmax, 2.5)), float(np.percentile(bmax, 97.5))],
+               dev_rows_direct_sub=direct_sub.tolist(), dev_rows_direct_rot=direct_rot.tolist(),
+               dev_rows_diff=diff.tolist(), dev_rows_diff_se=diff_se.tolist(),
+               loop_s=[subs[k]["loop_s"] for k in pairs])
+    out["decision"] = None
+    save_result(f"bed_{suffix}", out)
+    bs, br = np.array(out["basal_sub"]), np.array(out["basal_rot"])
+    print(f"bed variant {suffix} vs rotating bed, paired seeds {pairs}:")
+    print(f"  basal layer / interior law: variant {bs.mean():.3f}, rotating {br.mean():.3f}; paired difference "
+          f"{(bs - br).mean():+.3f} +- {(bs - br).std(ddof=1) / np.sqrt(P) if P > 1 else float('nan'):.3f}")
+    print(f"  u_s elastic / rotating per seed: {', '.join(f'{v:.3f}' for v in out['surface_ratio_sub_over_rot'])}; "
+          f"bed-row velocity / u_s: {', '.join(f'{v:.1e}' for v in out['u_bed_over_us'])}")
+    print("  signed dev by row (%), paired estimate:", " ".join(f"{100 * v:.1f}" for v in est[:12]), "...",
+          " ".join(f"{100 * v:.1f}" for v in est[-3:]))
+    print("  variant - rotating, paired (% of u_s), rows 1-6:", " ".join(
+        f"{100 * v:+.2f}+-{100 * e:.2f}" for v, e in zip(diff[:6], diff_se[:6])), "; surface",
+          f"{100 * diff[-1]:+.2f}+-{100 * diff_se[-1]:.2f}")
+    print("  direct (paired seeds only): variant", " ".join(f"{100 * v:.1f}" for v in direct_sub[:8]),
+          "| rotating", " ".join(f"{100 * v:.1f}" for v in direct_rot[:8]))
+    out["decision"] = decide(out["max_paired"], out["max_paired_se"], f"bed {suffix}, plain Nye",
+                             out["row_paired"])
+    save_result(f"bed_{suffix}", out)
     return out
 
 
