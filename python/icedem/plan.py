@@ -40,9 +40,10 @@ __all__ = ["Plan", "PlanError", "make_plan", "measure_rate", "time_run", "BENCH_
 BENCH_RATE = 7.7e6
 # whole scene against the bare lattice, per disc and core: the glacier (contacts with
 # friction, creep every 10 steps, buoyancy, walls, fragments, balance, dumps) runs at
-# 0.89-0.90 of the bare deck's disc-steps/s (bench/scene_cost.py --paired full,bare,
-# 1 rank each; 0.72-0.73 before fix icedem/feed and the bed plane: doc/benchmarks.md)
-SCENE_FACTOR = {"bare": 1.0, "full": 0.89}
+# 0.85 of the bare deck's disc-steps/s on 2 ranks (bench/scene_cost.py, four interleaved
+# rounds, idle VM; 0.89-0.90 paired on 1 rank; 0.72 before fix icedem/feed and the bed
+# plane: doc/benchmarks.md)
+SCENE_FACTOR = {"bare": 1.0, "full": 0.85}
 # parallel efficiency per core: 0.89-0.96 measured from 1 to 2 ranks at 1e5 discs
 # (doc/benchmarks.md); beyond 2 cores not measured (the same value is assumed)
 EFFICIENCY = {1: 1.0, 2: 0.92}
