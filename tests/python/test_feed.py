@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from icedem.io import iter_dump
 from icedem_testlib import deck_header, lammps_error, run_lmp, thermo, write_data
 
 R = 0.5
@@ -46,33 +47,21 @@ MOVE = ("variable s0 equal $(step)\n"
 FEED = f"fix push back icedem/feed {V} NULL ramp {T}\n"
 
 
-def _snaps(path):
-    lines, out, k = path.read_text().splitlines(), {}, 0
-    while k < len(lines):
-        if lines[k].startswith("ITEM: TIMESTEP"):
-            step, n = int(lines[k + 1]), int(lines[k + 3])
-            out[step] = np.array([[float(v) for v in ln.split()] for ln in lines[k + 9:k + 9 + n]])
-            k += 9 + n
-        else:
-            k += 1
-    return out
-
-
 def test_feed_follows_the_closed_form(tmp_path):
     run_lmp(_deck(tmp_path, FEED, "feed"), tmp_path)
-    snaps = _snaps(tmp_path / "dump.feed")
-    x0 = snaps[0][:2, 1]
-    for step, a in snaps.items():
-        t = step * DT
+    frames = list(iter_dump(tmp_path / "dump.feed"))    # rows sorted by atom ID
+    x0 = frames[0]["x"][:2]
+    for fr in frames:
+        t = fr.step * DT
         e = math.exp(-t / T)
         xs, vs = V * (t - T * (1.0 - e)), V * (1.0 - e)
-        np.testing.assert_allclose(a[:2, 1] - x0, xs, rtol=0, atol=1e-13)
-        np.testing.assert_allclose(a[:2, 3], vs, rtol=1e-13, atol=0)
+        np.testing.assert_allclose(fr["x"][:2] - x0, xs, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(fr["vx"][:2], vs, rtol=1e-13, atol=0)
     # the pushed discs kept their height above the floor (y integrated: gravity
     # against the floor and the beams), and the bar followed through its beams
-    last = snaps[max(snaps)]
-    assert abs(last[0, 2] - 0.5) < 0.02 and last[0, 4] != 0.0
-    assert last[3, 1] - 3.0 > 0.5 * (last[0, 1] - 0.0)
+    last = frames[-1]
+    assert abs(last["y"][0] - 0.5) < 0.02 and last["vy"][0] != 0.0
+    assert last["x"][3] - 3.0 > 0.5 * (last["x"][0] - 0.0)
 
 
 def test_feed_equals_fix_move_variable_bit_for_bit(tmp_path):
