@@ -22,6 +22,11 @@
    the place of a removed one: the beam history realigns its slots before
    atoms migrate or a restart file is written, else a beam moved past the
    atom's bond count lost its reference).
+3. The same with the load balancing on (the deck's default, bal 1): the
+   resume path must not balance before the fixes are defined again (balance
+   initialises LAMMPS, which discards the restart state of fixes not yet
+   defined: the feed restarted from t = 0 and stopped the glacier, the creep
+   and bed-friction histories were lost, with only an info line in the log).
 """
 
 import importlib.util
@@ -125,3 +130,18 @@ def test_restart_with_melt_continues_identically(tmp_path):
     assert n_atoms[-1] < n_atoms[0]            # discs melted before and after the restart
     assert len(after) >= 30
     assert all(ta.get(s) == tb[s] for s in after)
+
+
+def test_restart_with_balancing_keeps_the_fixes_state(tmp_path):
+    # bal 1: balance, fix balance; the feed's displacement (a function of the
+    # restored time origin) and the whole thermo line continue as without the restart
+    ta, tb, after, s0 = _restart_pair(tmp_path, {"bal": 1, "fmelt": 0.0})
+    log_b = (tmp_path / "log.B").read_text()
+    assert "Unused restart file" not in log_b, log_b[log_b.find("Unused"):][:400]
+    assert after and after[0] == s0 and after[-1] == 5000, after
+    feed = [(float(ta[s].split()[9]), float(tb[s].split()[9])) for s in after]
+    assert feed[0][0] > 0.01 and all(a == b for a, b in feed), feed[:3]
+    a = np.array([[float(v) for v in ta[s].split()[1:]] for s in after])
+    b = np.array([[float(v) for v in tb[s].split()[1:]] for s in after])
+    assert np.allclose(a, b, rtol=1e-6, atol=1e-9), np.abs(a - b).max(axis=0)
+
