@@ -29,6 +29,7 @@ using namespace FixConst;
 using ICEDEM::Vec2;
 
 static constexpr int MAXSLOT = 8;    // most region contacts per disc with friction
+static constexpr int POLY_MAXSLOT = 4;    // most polyline contacts per disc with friction
 
 /* ---------------------------------------------------------------------- */
 
@@ -51,7 +52,8 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
 
   const std::string usage =
       "fix ID group icedem/wall ks KS gamma G [friction MU KT [GT]] "
-      "xplane|yplane LO HI [move VLO VHI] | plane PX PY NX NY | region ID";
+      "xplane|yplane LO HI [move VLO VHI] | plane PX PY NX NY | polyline N X1 Y1 ... XN YN | "
+      "region ID";
 
   // ---- coefficients
   int iarg = 3;
@@ -124,6 +126,43 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
     pnormal[0] /= len;
     pnormal[1] /= len;
     iarg += 5;
+  } else if (strcmp(arg[iarg], "polyline") == 0) {
+    // the bed y = b(x) through N points, x strictly increasing, the discs
+    // above it; the first and last segments go on as rays
+    wallstyle = POLYLINE;
+    if (iarg + 2 > narg || !utils::is_integer(arg[iarg + 1]))
+      error->all(FLERR, "fix icedem/wall: polyline needs N (an integer >= 2, the number of "
+                        "points) then N pairs X Y");
+    npoly = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+    if (npoly < 2)
+      error->all(FLERR, "fix icedem/wall: polyline needs N >= 2 points (got N = {})", npoly);
+    int nnum = 0;
+    while (iarg + 2 + nnum < narg && utils::is_double(arg[iarg + 2 + nnum])) nnum++;
+    for (int k = 0; k < 2 * npoly && iarg + 2 + k < narg; k++)
+      if (!utils::is_double(arg[iarg + 2 + k]))
+        error->all(FLERR, "fix icedem/wall: polyline {} of point {} is '{}', not a number",
+                   k % 2 ? "y" : "x", k / 2 + 1, arg[iarg + 2 + k]);
+    if (nnum < 2 * npoly)
+      error->all(FLERR, "fix icedem/wall: polyline N = {} needs {} numbers X1 Y1 ... XN YN "
+                        "after N (got {})", npoly, 2 * npoly, nnum);
+    if (nnum > 2 * npoly)
+      error->all(FLERR, "fix icedem/wall: polyline N = {} needs {} numbers after N, but {} "
+                        "follow", npoly, 2 * npoly, nnum);
+    memory->create(plx, npoly, "icedem/wall:plx");
+    memory->create(ply, npoly, "icedem/wall:ply");
+    for (int k = 0; k < npoly; k++) {
+      plx[k] = utils::numeric(FLERR, arg[iarg + 2 + 2 * k], false, lmp);
+      ply[k] = utils::numeric(FLERR, arg[iarg + 3 + 2 * k], false, lmp);
+      if (!std::isfinite(plx[k]) || !std::isfinite(ply[k]))
+        error->all(FLERR, "fix icedem/wall: polyline point {} ({}, {}) is not finite", k + 1,
+                   plx[k], ply[k]);
+      if (k > 0 && !(plx[k] > plx[k - 1]))
+        error->all(FLERR, "fix icedem/wall: polyline x must increase strictly: point {} has "
+                          "x = {} after x = {} (the bed is a function y = b(x))",
+                   k + 1, plx[k], plx[k - 1]);
+    }
+    polyline_setup();
+    iarg += 2 + 2 * npoly;
   } else if (strcmp(arg[iarg], "region") == 0) {
     wallstyle = REGION;
     if (iarg + 2 > narg) error->all(FLERR, "fix icedem/wall: region needs a region ID");
@@ -138,7 +177,7 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
   // ---- keywords
   while (iarg < narg) {
     if (strcmp(arg[iarg], "move") == 0) {
-      if (wallstyle == REGION || wallstyle == PLANE)
+      if (wallstyle == REGION || wallstyle == PLANE || wallstyle == POLYLINE)
         error->all(FLERR, "fix icedem/wall: keyword move is for xplane and yplane walls; a "
                           "region moves with the move/rotate keywords of the region command");
       if (iarg + 3 > narg) error->all(FLERR, "fix icedem/wall: keyword move needs VLO VHI");
@@ -172,6 +211,7 @@ FixIcedemWall::FixIcedemWall(LAMMPS *lmp, int narg, char **arg) :
 
   if (friction) {
     nslot = (wallstyle == REGION) ? region->tmax : (wallstyle == PLANE ? 1 : 2);
+    if (wallstyle == POLYLINE) nslot = POLY_MAXSLOT;
     if (nslot < 1) nslot = 1;
     if (nslot > MAXSLOT)
       error->all(FLERR,
@@ -198,6 +238,12 @@ FixIcedemWall::~FixIcedemWall()
   }
   memory->destroy(xi);
   memory->destroy(wid);
+  memory->destroy(plx);
+  memory->destroy(ply);
+  memory->destroy(ptx);
+  memory->destroy(pty);
+  memory->destroy(pconvex);
+  memory->destroy(binfirst);
   delete[] idregion;
 }
 
@@ -364,6 +410,7 @@ void FixIcedemWall::behind(int i)
 
 const char *FixIcedemWall::plane_name() const
 {
+  if (wallstyle == POLYLINE) return "polyline";
   return wallstyle == XPLANE ? "xplane" : (wallstyle == YPLANE ? "yplane" : "plane");
 }
 
@@ -392,6 +439,11 @@ void FixIcedemWall::post_force(int /*vflag*/)
   fwall_local[0] = fwall_local[1] = 0.0;
   ncontact_local = 0.0;
   vec_step_ok = 0;
+
+  if (wallstyle == POLYLINE) {
+    polyline_post_force(update_history);
+    return;
+  }
 
   if (wallstyle == PLANE) {
     const double vw[2] = {0.0, 0.0};
@@ -635,4 +687,146 @@ double FixIcedemWall::memory_usage()
 {
   if (!friction) return 0.0;
   return (double) atom->nmax * nslot * (sizeof(double) + sizeof(int));
+}
+
+
+/* ----------------------------------------------------------------------
+   polyline wall: the bed y = b(x) through npoly points.  Segment j joins
+   points j and j+1 (segment 0 and the last go on as rays).  A disc touches
+   segment j where its centre projects onto the segment (from the start
+   point inclusive to the end point exclusive) at a distance h, 0 <= h < r,
+   on the upper side; it touches vertex k (1..npoly-2) only where the vertex
+   is convex (a bump) and the centre is in the vertex's own region (past the
+   end of segment k-1 and before the start of segment k), within r of it.  A
+   valley vertex so gives two segment contacts, a bump one vertex contact,
+   and collinear segments the plane's force.
+------------------------------------------------------------------------- */
+
+void FixIcedemWall::polyline_setup()
+{
+  const int nseg = npoly - 1;
+  memory->create(ptx, nseg, "icedem/wall:ptx");
+  memory->create(pty, nseg, "icedem/wall:pty");
+  memory->create(pconvex, npoly, "icedem/wall:pconvex");
+  for (int j = 0; j < nseg; j++) {
+    const double dx = plx[j + 1] - plx[j], dy = ply[j + 1] - ply[j];
+    const double len = sqrt(dx * dx + dy * dy);
+    ptx[j] = dx / len;
+    pty[j] = dy / len;
+  }
+  for (int k = 0; k < npoly; k++) {
+    pconvex[k] = 0;
+    // a bump: the bed turns clockwise (downwards) at the vertex
+    if (k > 0 && k < npoly - 1) pconvex[k] = (ptx[k - 1] * pty[k] - pty[k - 1] * ptx[k] < 0.0);
+  }
+  // uniform bins over [x_0, x_{N-1}], 4 per segment on average: bin b holds
+  // the first segment whose x range reaches into it; a lookup walks on from
+  // there over the (few) segments that end before x
+  nbin = 4 * nseg;
+  bin_x0 = plx[0];
+  bin_inv = nbin / (plx[npoly - 1] - plx[0]);
+  memory->create(binfirst, nbin, "icedem/wall:binfirst");
+  int j = 0;
+  for (int b = 0; b < nbin; b++) {
+    const double xb = bin_x0 + b / bin_inv;
+    while (j < nseg - 1 && plx[j + 1] < xb) j++;
+    binfirst[b] = j;
+  }
+}
+
+// the segment whose x range [x_j, x_{j+1}) holds x; segment 0 for x < x_0,
+// the last segment for x >= x_{N-1} (the rays)
+int FixIcedemWall::polyline_segment(double x) const
+{
+  const int nseg = npoly - 1;
+  const double u = (x - bin_x0) * bin_inv;
+  if (!(u >= 0.0)) return 0;
+  if (u >= nbin) return nseg - 1;
+  int j = binfirst[(int) u];
+  while (j < nseg - 1 && plx[j + 1] <= x) j++;
+  return j;
+}
+
+double FixIcedemWall::polyline_height(int i) const
+{
+  const double *xi = atom->x[i];
+  const int j = polyline_segment(xi[0]);
+  const double dx = plx[j + 1] - plx[j];
+  return xi[1] - (ply[j] + (xi[0] - plx[j]) * ((ply[j + 1] - ply[j]) / dx));
+}
+
+// the friction-history slot of disc i for wall feature wallid (segment j:
+// j, vertex k: npoly - 1 + k), else a free one with a fresh history
+int FixIcedemWall::polyline_slot(int i, int wallid, unsigned &used)
+{
+  int k;
+  for (k = 0; k < nslot; k++)
+    if (wid[i][k] == wallid) break;
+  if (k == nslot) {
+    for (k = 0; k < nslot; k++)
+      if (wid[i][k] < 0 && !(used & (1u << k))) break;
+    if (k == nslot)
+      error->one(FLERR,
+                 "fix {}: disc {} touches the polyline wall at more than {} places (segments "
+                 "much shorter than the disc): use fewer points", id, atom->tag[i], nslot);
+    wid[i][k] = wallid;
+    xi[i][k] = 0.0;
+  }
+  used |= 1u << k;
+  return k;
+}
+
+void FixIcedemWall::polyline_post_force(bool update_history)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int nseg = npoly - 1;
+  const double vw[2] = {0.0, 0.0};
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) {
+      forget(i);
+      continue;
+    }
+    const double cx = x[i][0], cy = x[i][1], r = radius[i];
+    unsigned used = 0;
+    if (polyline_height(i) < 0.0) {
+      behind(i);
+    } else {
+      // the segments whose x range meets [cx - r, cx + r]
+      for (int j = polyline_segment(cx - r); j < nseg && (j == 0 || plx[j] <= cx + r); j++) {
+        const double ux = cx - plx[j], uy = cy - ply[j];
+        // vertex j (the start of segment j): a bump, the centre in its region
+        if (j > 0 && pconvex[j]) {
+          const double a0 = ux * ptx[j - 1] + uy * pty[j - 1];    // past the end of j-1
+          const double a1 = ux * ptx[j] + uy * pty[j];            // before the start of j
+          if (a0 >= 0.0 && a1 < 0.0 && ux * ux + uy * uy < r * r) {
+            const int k = friction ? polyline_slot(i, nseg + j, used) : 0;
+            contact(i, k, Vec2(-ux, -uy), vw, update_history);
+          }
+        }
+        // segment j: the projection of the centre inside it, the centre above it
+        const double t = ux * ptx[j] + uy * pty[j];
+        if (j > 0 && !(t >= 0.0)) continue;
+        if (j < nseg - 1) {
+          const double te = (cx - plx[j + 1]) * ptx[j] + (cy - ply[j + 1]) * pty[j];
+          if (!(te < 0.0)) continue;
+        }
+        const double h = ux * (-pty[j]) + uy * ptx[j];    // along the normal (-ty, tx)
+        if (h >= 0.0 && h < r) {
+          const Vec2 d(-(h * -pty[j]), -(h * ptx[j]));
+          if (d.squaredNorm() > 0.0) {
+            const int k = friction ? polyline_slot(i, j, used) : 0;
+            contact(i, k, d, vw, update_history);
+          }
+        }
+      }
+    }
+    // the disc has left every feature it does not touch now: forget their history
+    if (friction)
+      for (int k = 0; k < nslot; k++)
+        if (!(used & (1u << k))) clear_slot(i, k);
+  }
 }

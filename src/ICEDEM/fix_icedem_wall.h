@@ -45,7 +45,7 @@ class FixIcedemWall : public Fix {
   double memory_usage() override;
 
  protected:
-  enum WallStyle { XPLANE, YPLANE, REGION, PLANE };
+  enum WallStyle { XPLANE, YPLANE, REGION, PLANE, POLYLINE };
   int wallstyle;
   int dim;                      // 0 (xplane) or 1 (yplane)
   int haslo, hashi;             // plane walls present
@@ -79,6 +79,22 @@ class FixIcedemWall : public Fix {
   const char *plane_name() const;
   tagint behind_tag = 0;            // first disc found behind a plane wall at setup
   void contact(int i, int k, const ICEDEM::Vec2 &d, const double *vw, bool update_history);
+
+  // polyline wall: vertices (x strictly increasing), per segment the unit
+  // tangent and normal (towards the ice, above), per vertex whether it is
+  // convex (a bump); uniform x bins -> first segment reaching into the bin
+  int npoly = 0;                        // number of vertices (>= 2)
+  double *plx = nullptr, *ply = nullptr;         // vertices
+  double *ptx = nullptr, *pty = nullptr;         // segment unit tangents (npoly - 1)
+  int *pconvex = nullptr;               // vertex k (1..npoly-2) is a bump
+  int nbin = 0;
+  double bin_x0 = 0.0, bin_inv = 0.0;
+  int *binfirst = nullptr;              // bin -> first segment whose x range reaches it
+  void polyline_setup();
+  int polyline_segment(double x) const;    // the segment whose x range holds x (rays at the ends)
+  double polyline_height(int i) const;     // y - b(x) of disc i's centre
+  int polyline_slot(int i, int wallid, unsigned &used);
+  void polyline_post_force(bool update_history);
 };
 
 }    // namespace LAMMPS_NS
