@@ -11,6 +11,9 @@ that the example generators, the benchmarks and the tests share:
 - radii: ``radii_half_nearest``, ``radii_grow``;
 - geometry cuts (masks of the discs to keep): ``cut_rectangle``,
   ``cut_notch``, ``cut_glacier`` (surface and bed profiles);
+- profiles: ``read_profile`` (a two-column table x y), ``check_profiles``
+  (the surface above the bed), ``polyline_profile`` and ``polyline_distance``
+  (the bed of ``fix icedem/wall polyline``: rays beyond the ends);
 - joining: ``join_beams`` (Delaunay + C rule, Eq. 7, from
   ``icedem.lattice.delaunay_beams``), ``join_within`` (distance rule);
 - boundary groups: ``edge_groups``, ``profile_groups``;
@@ -38,7 +41,8 @@ from .lattice import delaunay_beams
 
 __all__ = ["SceneError", "triangular_sites", "jitter_square", "jitter_disc",
            "jittered_triangular", "random_packing", "radii_half_nearest", "radii_grow",
-           "cut_rectangle", "cut_notch", "cut_glacier", "join_beams", "join_within",
+           "cut_rectangle", "cut_notch", "cut_glacier", "read_profile", "check_profiles",
+           "polyline_profile", "polyline_distance", "relax_bed_row", "join_beams", "join_within",
            "edge_groups", "profile_groups", "check_scene", "write_data", "deck_header",
            "MIN_BOUNDARY_RATIO", "MAX_OVERLAP"]
 
@@ -382,6 +386,303 @@ def cut_glacier(x: ArrayLike, surface: Profile, bed: Profile, front: float | Non
     if back is not None:
         keep &= x[:, 0] - rr >= back
     return keep
+
+
+# ---------------------------------------------------------------------------
+# profiles
+# ---------------------------------------------------------------------------
+
+def read_profile(path: str | os.PathLike) -> np.ndarray:
+    """Read a profile table: two columns x y per line, ``#`` starts a comment.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The table (blank lines and comments are skipped; any order of x).
+
+    Returns
+    -------
+    numpy.ndarray
+        (K, 2) points (x, y), sorted by x, K >= 2.
+
+    Raises
+    ------
+    SceneError
+        With the file name and the reason: the file is missing or unreadable,
+        an entry is not a number, a line does not hold two columns, fewer than
+        two rows, or an x appears twice.
+    """
+    try:
+        with open(path) as fh:
+            text = fh.read()
+    except OSError as e:
+        raise SceneError(f"{path}: cannot read the profile table ({e.strerror or e})") from None
+    rows, lines = [], []
+    for k, line in enumerate(text.splitlines(), 1):
+        words = line.split("#", 1)[0].split()
+        if not words:
+            continue
+        if len(words) != 2:
+            raise SceneError(f"{path}, line {k}: {len(words)} columns, need two (x y)")
+        try:
+            xy = [float(w) for w in words]
+        except ValueError:
+            bad = next(w for w in words if not _is_float(w))
+            raise SceneError(f"{path}, line {k}: {bad!r} is not a number") from None
+        if not all(np.isfinite(xy)):
+            raise SceneError(f"{path}, line {k}: {line.strip()!r} is not finite")
+        rows.append(xy)
+        lines.append(k)
+    if len(rows) < 2:
+        raise SceneError(f"{path}: {len(rows)} rows, need at least two (x y)")
+    p = np.array(rows, float)
+    order = np.argsort(p[:, 0], kind="stable")
+    p, ln = p[order], np.asarray(lines)[order]
+    rep = np.flatnonzero(np.diff(p[:, 0]) == 0.0)
+    if len(rep):
+        j = int(rep[0])
+        raise SceneError(f"{path}: x = {p[j, 0]:g} appears twice (lines {ln[j]} and "
+                         f"{ln[j + 1]}); a profile is a function y(x)")
+    return p
+
+
+def _is_float(w):
+    try:
+        float(w)
+        return True
+    except ValueError:
+        return False
+
+
+def polyline_profile(pts: ArrayLike) -> Callable[[np.ndarray], np.ndarray]:
+    """The profile y(x) through points, the first and last segments continued as rays.
+
+    The bed of ``fix icedem/wall polyline`` (``cut_glacier``'s point profiles
+    are constant beyond the ends instead).
+
+    Parameters
+    ----------
+    pts : array_like
+        (K, 2) points (x, y), x strictly increasing, K >= 2.
+
+    Returns
+    -------
+    callable
+        y(x) for an array of x.
+    """
+    p = np.asarray(pts, float)
+    sl = np.diff(p[:, 1]) / np.diff(p[:, 0])
+
+    def y(u):
+        u = np.asarray(u, float)
+        j = np.clip(np.searchsorted(p[:, 0], u, side="right") - 1, 0, len(p) - 2)
+        return p[j, 1] + (u - p[j, 0]) * sl[j]
+    return y
+
+
+def polyline_distance(x: ArrayLike, pts: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Signed distance of centres from a polyline (rays beyond the ends) and its direction.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres.
+    pts : array_like
+        (K, 2) points (x, y), x strictly increasing, K >= 2.
+
+    Returns
+    -------
+    d : numpy.ndarray
+        (N,) distance to the nearest point of the polyline, > 0 above it
+        (y > y(x) of ``polyline_profile``), < 0 below.
+    n : numpy.ndarray
+        (N, 2) unit vector from that nearest point to the centre (for a
+        centre below, from the centre to it: the direction up to the line).
+    """
+    x = np.asarray(x, float).reshape(-1, 2)
+    p = np.asarray(pts, float)
+    a, b = p[:-1], p[1:]
+    t = b - a
+    L2 = np.einsum("ij,ij->i", t, t)
+    u = np.einsum("nkj,kj->nk", x[:, None, :] - a[None], t) / L2
+    lo = np.zeros(len(a))
+    hi = np.ones(len(a))
+    lo[0], hi[-1] = -np.inf, np.inf          # the rays
+    u = np.clip(u, lo, hi)
+    q = a[None] + u[..., None] * t[None]      # (N, K-1, 2) nearest points per segment
+    dv = x[:, None, :] - q
+    dist = np.hypot(dv[..., 0], dv[..., 1])
+    k = np.argmin(dist, axis=1)
+    i = np.arange(len(x))
+    dmin, vec = dist[i, k], dv[i, k]
+    above = x[:, 1] >= polyline_profile(p)(x[:, 0])
+    sign = np.where(above, 1.0, -1.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n = sign[:, None] * vec / dmin[:, None]
+    # a centre on the line: the normal of its segment
+    on = ~(dmin > 0.0)
+    if np.any(on):
+        tk = t[k[on]] / np.sqrt(L2[k[on]])[:, None]
+        n[on] = np.c_[-tk[:, 1], tk[:, 0]]
+    return sign * dmin, n
+
+
+def relax_bed_row(x: ArrayLike, pts: ArrayLike, a: float, band: float = 3.0,
+                  iters: int = 200, fixed: ArrayLike | None = None) -> np.ndarray:
+    """Even out a lattice next to a bed that is not horizontal: the bed row at a/2, the rest relaxed.
+
+    A horizontal triangular lattice cut by a sloping or kinked bed leaves a
+    ragged bed row (rows end where they cross the bed): discs too close
+    together and gaps that the C rule does not bond.  This keeps the discs
+    of the lowest row (within 1.3 a of the bed and no disc within 1.2 a more
+    than 0.4 a closer to it) at exactly ``a / 2`` from the bed (the bed row;
+    of two discs closer than 0.7 a, one is removed first, not a bed-row one) and relaxes the discs within ``band`` a of the bed as a
+    network of springs of rest length a along the Delaunay edges shorter
+    than 1.5 a (Jacobi steps, the edges found again every 10 steps), half
+    of the steps before and half after a disc is put into the middle of each
+    gap of the bed row wider than 1.45 a; no disc comes closer than a / 2
+    to the bed.  The discs farther than ``band``
+    a stay where they are.
+
+    Parameters
+    ----------
+    x : array_like
+        (N, 2) centres, all above the bed.
+    pts : array_like
+        (K, 2) the bed polyline (rays beyond the ends), as ``polyline_distance``.
+    a : float
+        Lattice spacing.
+    band : float, optional
+        Thickness of the relaxed zone above the bed, in units of a.
+    iters : int, optional
+        Relaxation steps.
+    fixed : array_like, optional
+        (N,) bool: discs that keep their x (e.g. the column at a back wall).
+
+    Returns
+    -------
+    numpy.ndarray
+        (M, 2) the centres: those kept in their original order, then the
+        bed-row discs put into gaps.
+    """
+    from scipy.spatial import cKDTree
+
+    x = np.array(x, float)
+    fixed = np.zeros(len(x), bool) if fixed is None else np.asarray(fixed, bool).copy()
+    d, nv = polyline_distance(x, pts)
+    # the bed row: the discs within 1.3 a of the bed with no disc within 1.2 a
+    # that is more than 0.4 a closer to the bed (the lowest disc of each column;
+    # where a lattice row has just ended at the bed the row above takes its place)
+    cand = np.flatnonzero(d < 1.3 * a)
+    tree = cKDTree(x)
+    row = np.zeros(len(x), bool)
+    for i, nb in zip(cand, tree.query_ball_point(x[cand], 1.2 * a)):
+        row[i] = not np.any(d[nb] < d[i] - 0.4 * a)
+    x[row] += (0.5 * a - d[row])[:, None] * nv[row]
+    d[row] = 0.5 * a
+    # crowding: of two discs closer than 0.7 a keep the bed-row one, else the lower
+    drop = np.zeros(len(x), bool)
+    order = np.lexsort((d, ~row))
+    rank = np.empty(len(x), int)
+    rank[order] = np.arange(len(x))
+    for i, j in sorted(cKDTree(x).query_pairs(0.7 * a), key=lambda p: min(rank[p[0]], rank[p[1]])):
+        if drop[i] or drop[j] or min(d[i], d[j]) > band * a:
+            continue
+        drop[j if rank[i] < rank[j] else i] = True
+    keep = ~drop
+    x, d, row, fixed = x[keep], d[keep], row[keep], fixed[keep]
+    x0f = x[fixed, 0].copy()
+    x = _relax(x, pts, a, row, d < band * a, fixed, x0f, d < (band + 2.0) * a, iters // 2)
+    # holes in the bed row (the staggered rows end at the bed half a spacing
+    # apart): a bed-row disc in the middle of each gap wider than 1.45 a, the
+    # discs closer than 0.7 a to it removed; then relax again
+    ir = np.flatnonzero(row)
+    ir = ir[np.argsort(x[ir, 0])]
+    gap = np.linalg.norm(np.diff(x[ir], axis=0), axis=1)
+    new = 0.5 * (x[ir[:-1]] + x[ir[1:]])[gap > 1.45 * a]
+    if len(new):
+        near = cKDTree(new).query(x, k=1)[0] < 0.7 * a
+        near &= ~row
+        x, row, fixed = x[~near], row[~near], fixed[~near]
+        x = np.r_[x, new]
+        row = np.r_[row, np.ones(len(new), bool)]
+        fixed = np.r_[fixed, np.zeros(len(new), bool)]
+    d = polyline_distance(x, pts)[0]
+    return _relax(x, pts, a, row, d < band * a, fixed, x0f, d < (band + 2.0) * a,
+                  iters - iters // 2)
+
+
+def _relax(x, pts, a, row, mobile, fixed, x0f, zone, iters):
+    """Jacobi steps of the springs of ``relax_bed_row``; the bed row pinned at a/2."""
+    from scipy.spatial import Delaunay
+
+    x = x.copy()
+    zone = np.flatnonzero(zone)
+    for it in range(iters):
+        if it % 10 == 0:
+            tri = Delaunay(x[zone])
+            e = np.concatenate([tri.simplices[:, [0, 1]], tri.simplices[:, [1, 2]],
+                                tri.simplices[:, [2, 0]]])
+            e = np.unique(np.sort(zone[e], axis=1), axis=0)
+            L = np.linalg.norm(x[e[:, 1]] - x[e[:, 0]], axis=1)
+            edges = e[L < 1.5 * a]
+            deg = np.bincount(edges.ravel(), minlength=len(x)).astype(float)
+        v = x[edges[:, 1]] - x[edges[:, 0]]
+        L = np.linalg.norm(v, axis=1)
+        f = ((L - a) / L)[:, None] * v
+        disp = np.zeros_like(x)
+        np.add.at(disp, edges[:, 0], f)
+        np.add.at(disp, edges[:, 1], -f)
+        disp /= np.maximum(deg, 1.0)[:, None]
+        disp[~mobile] = 0.0
+        disp[fixed, 0] = 0.0
+        x += 0.5 * disp
+        m = np.flatnonzero(mobile)
+        dm, nm = polyline_distance(x[m], pts)
+        pin = row[m] | (dm < 0.5 * a)
+        x[m[pin]] += (0.5 * a - dm[pin])[:, None] * nm[pin]
+        x[fixed, 0] = x0f
+    return x
+
+
+def check_profiles(surface: Profile, bed: Profile, back: float, front: float,
+                   at: ArrayLike = ()) -> None:
+    """Check that the surface lies above the bed from ``back`` to ``front``.
+
+    Piecewise-linear profiles ((K, 2) points) are checked exactly, at the
+    ends and at every point of either table in between; a function of x is
+    also sampled at 1001 points (give its kinks as ``at``).
+
+    Parameters
+    ----------
+    surface, bed : float, callable or array_like
+        Profiles as in ``cut_glacier``.
+    back, front : float
+        The x range of the glacier.
+    at : array_like, optional
+        More x at which to check (those in the range), e.g. the kinks of a
+        profile given as a function.
+
+    Raises
+    ------
+    SceneError
+        Naming the first x where the surface is not above the bed, with both
+        heights.
+    """
+    xs = [np.array([back, front], float), np.linspace(back, front, 1001)]
+    extra = np.asarray(at, float).ravel()
+    xs.append(extra[(extra > back) & (extra < front)])
+    for p in (surface, bed):
+        if not callable(p) and not np.isscalar(p):
+            px = np.asarray(p, float)[:, 0]
+            xs.append(px[(px > back) & (px < front)])
+    u = np.unique(np.concatenate(xs))
+    s, b = _profile(surface)(u), _profile(bed)(u)
+    bad = np.flatnonzero(~(s > b))
+    if len(bad):
+        j = int(bad[0])
+        raise SceneError(f"the surface is not above the bed at x = {u[j]:g} (surface y = "
+                         f"{s[j]:g}, bed y = {b[j]:g})")
 
 
 # ---------------------------------------------------------------------------
