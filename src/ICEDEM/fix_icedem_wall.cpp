@@ -21,6 +21,7 @@
 #include "region.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -713,7 +714,12 @@ void FixIcedemWall::polyline_setup()
     const double len = sqrt(dx * dx + dy * dy);
     ptx[j] = dx / len;
     pty[j] = dy / len;
+    pkmax = std::max(pkmax, len / dx);
   }
+  // a centre whose height above the bed exceeds r sqrt(1 + slope^2) for the
+  // steepest segment is farther than r from every segment and vertex (with a
+  // margin for rounding): the quick test of the discs inside the ice
+  pkmax *= 1.0 + 1.0e-9;
   for (int k = 0; k < npoly; k++) {
     pconvex[k] = 0;
     // a bump: the bed turns clockwise (downwards) at the vertex
@@ -792,9 +798,10 @@ void FixIcedemWall::polyline_post_force(bool update_history)
     }
     const double cx = x[i][0], cy = x[i][1], r = radius[i];
     unsigned used = 0;
-    if (polyline_height(i) < 0.0) {
+    const double hv = polyline_height(i);
+    if (hv < 0.0) {
       behind(i);
-    } else {
+    } else if (hv < r * pkmax) {
       // the segments whose x range meets [cx - r, cx + r]
       for (int j = polyline_segment(cx - r); j < nseg && (j == 0 || plx[j] <= cx + r); j++) {
         const double ux = cx - plx[j], uy = cy - ply[j];

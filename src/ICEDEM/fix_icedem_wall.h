@@ -87,6 +87,7 @@ class FixIcedemWall : public Fix {
   double *plx = nullptr, *ply = nullptr;         // vertices
   double *ptx = nullptr, *pty = nullptr;         // segment unit tangents (npoly - 1)
   int *pconvex = nullptr;               // vertex k (1..npoly-2) is a bump
+  double pkmax = 1.0;                   // max over segments of sqrt(1 + slope^2)
   int nbin = 0;
   double bin_x0 = 0.0, bin_inv = 0.0;
   int *binfirst = nullptr;              // bin -> first segment whose x range reaches it

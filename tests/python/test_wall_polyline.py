@@ -193,6 +193,17 @@ def test_valley_vertex(tmp_path):
     assert nc == 2.0 and ref[1] > 0.1 * KS / R
 
 
+def test_steep_segment(tmp_path):
+    """On a 45-degree segment a disc 1.2 r above the bed (vertically) is 0.85 r
+    from it: in contact (the quick test of the discs inside the ice skips only
+    those higher than r sqrt(1 + slope^2) above the bed); one 1.5 r above is not."""
+    pts = [(-5.0, -5.0), (5.0, 5.0), (10.0, 5.0)]
+    c = np.array([[0.0, 1.2 * R], [-2.0, -2.0 + 1.5 * R]])
+    f, nc, _ = _forces_run0(tmp_path, c, _poly(pts))
+    np.testing.assert_allclose(f[0], _law(c[0], _foot(c[0], pts[0], pts[1])), rtol=1e-12)
+    assert np.linalg.norm(f[0]) > 0.1 * KS / R and nc == 1.0 and not f[1].any()
+
+
 def test_collinear_vertex_equals_plane(tmp_path):
     """Collinear segments (slope 0.3 through (0, 0), vertex at x = 0) against
     the plane through (0, 0) with normal (-0.3, 1): the same forces to 1e-12
