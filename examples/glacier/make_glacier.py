@@ -9,7 +9,13 @@ and bed.txt), from the back wall at x = 0 to the vertical front at the last x
 of the surface table.  A straight bed table becomes the plane bed wall of
 in.glacier (fix icedem/wall plane), any other the polyline through its points
 (fix icedem/wall polyline; sills, bumps, overdeepenings, retrograde slopes),
-the wall's arguments in the params file (variable bedwall).  The
+the wall's arguments in the params file (variable bedwall).  Next to a bed that
+is not horizontal the bed row is put a/2 above it and the lattice next to it
+relaxed (icedem.scene.relax_bed_row).  Measured: straight slopes up to 0.15
+over the last 120 m, a 10 m sill with flanks of 0.5, and a 900 m bed with
+slopes of 0.07-0.2 build; slopes of 0.2-0.31 over the last 120 m do not (the
+bed row of a horizontal lattice on them is under-bonded: write_data's
+SceneError).  The
 discs next to the bed sit a/2 from it and those next to the back wall a/2
 from it (no jitter towards a wall), so the walls bound their radii like the
 lattice bounds the others; radii grow until each disc touches its closest
