@@ -231,6 +231,53 @@ def test_collinear_vertex_equals_plane(tmp_path):
     np.testing.assert_allclose(traj["p"], traj["q"], rtol=1e-9, atol=1e-12)
 
 
+def _reference_forces(c, pts):
+    """The polyline rules by brute force over every segment and vertex (no bins)."""
+    p = np.asarray(pts, float)
+    t = np.diff(p, axis=0)
+    t /= np.linalg.norm(t, axis=1)[:, None]
+    nrm = np.c_[-t[:, 1], t[:, 0]]
+    ns = len(t)
+    f = np.zeros((len(c), 2))
+    nc = 0
+    for i, ci in enumerate(c):
+        for j in range(ns):
+            if j > 0 and not (ci - p[j]) @ t[j] >= 0.0:
+                continue
+            if j < ns - 1 and not (ci - p[j + 1]) @ t[j] < 0.0:
+                continue
+            h = (ci - p[j]) @ nrm[j]
+            if 0.0 < h < R:
+                f[i] += KS * (R - h) / R ** 2 * nrm[j]
+                nc += 1
+        for k in range(1, ns):
+            if t[k - 1, 0] * t[k, 1] - t[k - 1, 1] * t[k, 0] >= 0.0:
+                continue                                  # not a bump
+            u = ci - p[k]
+            if u @ t[k - 1] >= 0.0 and u @ t[k] < 0.0 and np.linalg.norm(u) < R:
+                f[i] += _law(ci, p[k])
+                nc += 1
+    return f, nc
+
+
+def test_many_segments_against_brute_force(tmp_path):
+    """A wavy bed of 121 points, segments mostly shorter than the discs (several
+    within reach of one disc), and 300 discs at random above it,
+    also beyond both ends (the rays): the forces of the fix (bin table, quick
+    skip) equal the rules evaluated over every segment and vertex, to 1e-11
+    (measured: 606 contacts, the same count)."""
+    rng = np.random.default_rng(7)
+    xs = np.sort(np.r_[-6.0, 6.0, rng.uniform(-6.0, 6.0, 119)])
+    pts = np.c_[xs, 0.6 * np.sin(1.7 * xs) + 0.15 * rng.standard_normal(len(xs))]
+    cx = rng.uniform(-8.0, 8.0, 300)
+    from icedem.scene import polyline_profile
+    c = np.c_[cx, polyline_profile(pts)(cx) + rng.uniform(0.02 * R, 1.5 * R, 300)]
+    ref, nref = _reference_forces(c, pts)
+    f, nc, _ = _forces_run0(tmp_path, c, _poly(pts))
+    assert nc == nref and nref > 500
+    np.testing.assert_allclose(f, ref, rtol=1e-11, atol=1e-11 * KS)
+
+
 # ---- errors ---------------------------------------------------------------------------
 
 ERRORS = {
