@@ -11,7 +11,8 @@
 2. The straight default bed still gives the plane (in.glacier's reference
    log: test_example_outputs.py, and the data file's text is pinned by the
    generator's arithmetic).
-3. Bad tables give one line "make_glacier.py: ..." and exit status 1, no
+3. A restart in phase 2 on the polyline bed continues identically.
+4. Bad tables give one line "make_glacier.py: ..." and exit status 1, no
    traceback: a missing file, a non-numeric entry, three columns, one row,
    a repeated x, a bed above the surface.
 """
@@ -104,6 +105,39 @@ def test_glacier_on_polyline_bed(tmp_path, name):
         dc = np.hypot(x[:, 0] - 60.0, x[:, 1] - 10.0) / r
         print("sill crest: nearest centre at", round(float(dc.min()), 3), "r")
         assert 0.99 < dc.min() < 1.5 and lowest[5] < 0.15 and lowest[6] < 0.15
+
+
+def _thermo_lines(text):
+    """{step: last thermo line} of the phase-2 thermo (11 columns) of a log."""
+    out = {}
+    for line in text.splitlines():
+        w = line.split()
+        if len(w) == 11 and w[0].isdigit():
+            out[int(w[0])] = line.strip()
+    return out
+
+
+def test_restart_on_polyline_bed(tmp_path):
+    """The glacier on the sill, restarted after phase-2 segment 2 (the bed
+    friction history of the polyline wall in the restart file): every thermo
+    line after the restart is the same as in the continuous run (%.17g, 2
+    ranks, no balancing), while the ice slides on the bed (contacts, feed)."""
+    (tmp_path / "bed.txt").write_text(BEDS["sill"])
+    p = _make(tmp_path, "--bed", "bed.txt", "--length", "120", "--sea-extent", "80")
+    assert p.returncode == 0, p.stderr
+    shutil.copy(EX / "in.glacier", tmp_path)
+    base = {"settle": 400, "seg": 200, "thermo": 100, "steps": 1200, "bal": 0, "fsub": 0.0}
+    logs = {}
+    for tag, extra in (("A", {"write_at": 2, "restart_file": "mid.restart"}),
+                       ("B", {"restart": "mid.restart", "start_seg": 3, "dumpfile": "dump.B"})):
+        res = run_deck(tmp_path / "in.glacier", tmp_path, nprocs=2, check=False, timeout=300,
+                       variables={**base, **extra}, log=f"log.{tag}")
+        assert res.returncode == 0 and lammps_error(res.output) is None, res.output[-3000:]
+        logs[tag] = _thermo_lines((tmp_path / f"log.{tag}").read_text())
+    after = sorted(s for s in logs["B"] if s >= 400 + 2 * 200)
+    assert after[0] == 800 and after[-1] == 1600, after
+    assert all(logs["A"][s] == logs["B"][s] for s in after)
+    assert float(logs["A"][1600].split()[9]) > 0.0           # the feed pushed the ice
 
 
 def test_straight_bed_gives_plane(tmp_path):
