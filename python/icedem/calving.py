@@ -15,9 +15,11 @@ Definitions (the numbers of ``results.json`` follow them):
   horizontal bands of height ``band`` (default 4 median radii); in each
   band the front is the largest x + r of the body's discs; x_front is the
   median of the band fronts, over the bands above the water line when
-  ``water`` is given (the subaerial cliff), else over all bands.  The median
-  over bands ignores a single protruding disc or a thin tongue and, for a
-  vertical face, equals the face.  ``front_max`` (the largest x + r of the
+  ``water`` is given (the subaerial cliff), else over all bands, leaving out
+  bands whose front lies more than ``reach`` (default 3 cliff heights)
+  behind the farthest one (the surface of a glacier that is thicker upstream
+  ends those bands there).  The median over bands ignores a single
+  protruding disc or a thin tongue and, for a vertical face, equals the face.  ``front_max`` (the largest x + r of the
   body) is kept as well.
 * **Pieces** (``icedem.fragments.calving_events``): a fragment holding discs
   that were in the body one frame before, counted at the frame it is first
@@ -119,11 +121,14 @@ def body_mask(frame: DumpFrame, column: str = "c_frag") -> np.ndarray:
 
 def front_position(frame: DumpFrame, column: str = "c_frag", water: float | None = None,
                    band: float | None = None, radius: str = "radius",
-                   body: ArrayLike | None = None) -> float:
+                   body: ArrayLike | None = None, reach: float | None = None) -> float:
     """Front position x_front of the main body in one frame.
 
     The median over horizontal bands of the band's largest x + r of the
-    body's discs (bands above ``water`` only, when given).
+    body's discs (bands above ``water`` only, when given), over the bands of
+    the cliff: a band whose front lies more than ``reach`` behind the
+    farthest band front is the surface of ice upstream (a surface higher
+    upstream than at the front ends such bands there), not the cliff.
 
     Parameters
     ----------
@@ -140,6 +145,12 @@ def front_position(frame: DumpFrame, column: str = "c_frag", water: float | None
         Radius column.
     body : array_like of bool, optional
         The body's discs (default ``body_mask(frame, column)``).
+    reach : float, optional
+        Bands whose front lies more than ``reach`` behind the farthest band
+        front are left out; default 3 times the height of the discs used
+        (from ``water``, or from the lowest disc, to the highest disc's top):
+        an overhang of the cliff is shorter than that, the upstream surface
+        much farther back.
 
     Returns
     -------
@@ -158,10 +169,16 @@ def front_position(frame: DumpFrame, column: str = "c_frag", water: float | None
     h = 4.0 * float(np.median(r)) if band is None else float(band)
     if not h > 0:
         raise ValueError(f"front_position: band height must be > 0 (got {h:g})")
+    if reach is None:
+        base = float(water) if water is not None else float(np.min(y - r))
+        reach = 3.0 * (float(np.max(y + r)) - base)
+    if not reach >= 0:
+        raise ValueError(f"front_position: reach must be >= 0 (got {reach:g})")
     k = np.floor((y - y.min()) / h).astype(np.int64)
     edge = np.full(k.max() + 1, -np.inf)
     np.maximum.at(edge, k, x + r)
-    return float(np.median(edge[np.isfinite(edge)]))
+    edge = edge[np.isfinite(edge)]
+    return float(np.median(edge[edge >= edge.max() - reach]))
 
 
 def front_series(frames: Sequence[DumpFrame], dt: float, column: str = "c_frag",

@@ -155,6 +155,18 @@ def test_front_position_on_a_synthetic_body():
     assert calving.front_position(fr2, water=100.0) != calving.front_position(fr2, water=100.0)
     with pytest.raises(ValueError, match="band"):
         calving.front_position(fr, band=0.0)
+    with pytest.raises(ValueError, match="reach"):
+        calving.front_position(fr, reach=-1.0)
+    # a glacier thicker upstream: its top rows (y >= 10) end at x = 40 of a
+    # 200-long body whose cliff (y < 10) is at x = 199.5; above the water at
+    # y = 5.5 the three upper bands of height 2 would put the median at 40.5
+    gx, gy = _block(200, 10)
+    ux, uy = _block(41, 6)
+    x3 = np.concatenate([gx, ux])
+    y3 = np.concatenate([gy, uy + 10.0])
+    fr3 = _frames([np.ones(len(x3))], x=[x3], y=[y3], r=np.full(len(x3), 0.5))[0]
+    assert calving.front_position(fr3, water=5.5, band=2.0) == pytest.approx(199.5)
+    assert calving.front_position(fr3, water=5.5, band=2.0, reach=np.inf) == pytest.approx(40.5)
 
     # a body advancing at 0.3 per s with a calving at t = 5 s that cuts 3
     # columns off the front: the series follows both
