@@ -254,12 +254,7 @@ void BondIcedemBeam::init_style()
    Other compilers and CPUs get the plain build.
 ------------------------------------------------------------------------- */
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__) && \
-    !defined(ICEDEM_NO_CLONES)
-#define ICEDEM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ICEDEM_CLONES
-#endif
+// (ICEDEM_CLONES: icedem_kernel.h)
 
 namespace {
 template <bool DAMP, int CRIT> void block_kernel(const BeamBlockIn &in, BeamBlockOut &out);

@@ -21,6 +21,9 @@
 #include "update.h"
 #include "variable.h"
 
+#include "icedem_kernel.h"
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -49,6 +52,106 @@ inline void submerged(double r, double d, double &area, double &moment)
     moment = (2.0 / 3.0) * h2 * h - d * area;
   }
 }
+
+// The per-step work in blocks of discs, SIMD where it can be: pass() gives
+// each disc of a block the forces of a fully submerged disc (area pi r^2)
+// whatever its depth, in the operations and order of the per-disc formulas;
+// post_force then clears them for the dry discs and puts in the exact
+// segment of the few discs at the water line, and apply() adds the forces.
+// The sums follow in disc order, so every number is the one of a plain loop
+// over the discs, bit for bit (a dry disc adds +0.0 to a sum that starts at
+// +0.0: no change).
+namespace Wet {
+constexpr int N = 256;
+struct Coeff {
+  double level, wg, rho_cd, c_lin, c_spin;
+};
+struct Block {
+  double d[N], speed[N], bx[N], by[N], em[N], tq[N], wet[N];
+};
+
+template <bool LIN, bool QUAD, bool SPIN>
+ICEDEM_INLINE void pass(const Coeff &c, int i0, int n, const double *__restrict x,
+                        const double *__restrict v, const double *__restrict w,
+                        const double *__restrict radius, Block &__restrict b)
+{
+  for (int j = 0; j < n; j++) {
+    const int i = i0 + j;
+    const double r = radius[i];
+    const double d = x[3 * i + 1] - c.level;    // centre height above the water line
+    const double vx = v[3 * i], vy = v[3 * i + 1];
+    const double area = MY_PI * r * r;
+    const double moment = -d * area;
+    const double speed = std::sqrt(vx * vx + vy * vy);
+    double bx = 0.0, by = c.wg * area;
+    if (LIN) {
+      bx -= c.c_lin * area * vx;
+      by -= c.c_lin * area * vy;
+    }
+    if (QUAD) {
+      const double k = c.rho_cd * r * speed;
+      bx -= k * vx;
+      by -= k * vy;
+    }
+    b.d[j] = d;
+    b.speed[j] = speed;
+    b.bx[j] = bx;
+    b.by[j] = by;
+    b.em[j] = c.wg * moment;
+    b.tq[j] = SPIN ? c.c_spin * area * r * r * w[3 * i + 2] : 0.0;
+  }
+}
+
+// a dry disc adds +0.0: no change, as a force or torque that starts from
+// +0.0 (force_clear) and is only added to is never -0.0
+template <bool SPIN>
+ICEDEM_INLINE void apply(int i0, int n, double *__restrict f, double *__restrict t,
+                         const Block &__restrict b)
+{
+  for (int j = 0; j < n; j++) {
+    const int i = i0 + j;
+    f[3 * i] += b.bx[j];
+    f[3 * i + 1] += b.by[j];
+    if (SPIN) t[3 * i + 2] -= b.tq[j];
+  }
+}
+
+using PassFn = void (*)(const Coeff &, int, int, const double *, const double *, const double *,
+                        const double *, Block &);
+using ApplyFn = void (*)(int, int, double *, double *, const Block &);
+
+#define ICEDEM_WET_PASS(L, Q, S)                                                           \
+  ICEDEM_CLONES void pass_##L##Q##S(const Coeff &c, int i0, int n, const double *x,        \
+                                    const double *v, const double *w, const double *r,     \
+                                    Block &b)                                              \
+  {                                                                                        \
+    pass<L, Q, S>(c, i0, n, x, v, w, r, b);                                                \
+  }
+ICEDEM_WET_PASS(0, 0, 0)
+ICEDEM_WET_PASS(0, 0, 1)
+ICEDEM_WET_PASS(0, 1, 0)
+ICEDEM_WET_PASS(0, 1, 1)
+ICEDEM_WET_PASS(1, 0, 0)
+ICEDEM_WET_PASS(1, 0, 1)
+ICEDEM_WET_PASS(1, 1, 0)
+ICEDEM_WET_PASS(1, 1, 1)
+#undef ICEDEM_WET_PASS
+ICEDEM_CLONES void apply_0(int i0, int n, double *f, double *t, const Block &b)
+{
+  apply<false>(i0, n, f, t, b);
+}
+ICEDEM_CLONES void apply_1(int i0, int n, double *f, double *t, const Block &b)
+{
+  apply<true>(i0, n, f, t, b);
+}
+
+inline PassFn pick_pass(bool lin, bool quad, bool spin)
+{
+  static const PassFn table[8] = {pass_000, pass_001, pass_010, pass_011,
+                                  pass_100, pass_101, pass_110, pass_111};
+  return table[(lin ? 4 : 0) + (quad ? 2 : 0) + (spin ? 1 : 0)];
+}
+}    // namespace Wet
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -143,53 +246,67 @@ void FixIcedemBuoyancy::post_force(int /*vflag*/)
       if (c->timeflag && c->invoked_flag) c->addstep(update->ntimestep + 1);
   }
 
-  const double *x = atom->x[0], *v = atom->v[0], *w = atom->omega[0];
-  double *f = atom->f[0], *t = atom->torque[0];
-  const double *radius = atom->radius;
-  const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  const double wg = rho_w * grav;
-  // 0.5 rho_w C_D times 2 (the wetted width 2 r frac), hoisted: the same
-  // product the per-disc formula forms first
-  const double rho_cd = 0.5 * rho_w * c_quad * 2.0;
-
   double energy = 0.0, fx = 0.0, fy = 0.0, nsub = 0.0;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double r = radius[i];
-    const double d = x[3 * i + 1] - level;    // centre height above the water line
-    if (d >= r) continue;                     // dry: nothing to do
-    const double vx = v[3 * i], vy = v[3 * i + 1];
-    double area, moment, k = 0.0;
-    if (d <= -r) {
-      // under water: the whole disc (area / (pi r^2) = 1 exactly)
-      area = MY_PI * r * r;
-      moment = -d * area;
-      if (c_quad > 0.0) k = rho_cd * r * std::sqrt(vx * vx + vy * vy);
-    } else {
-      submerged(r, d, area, moment);
-      if (c_quad > 0.0) {
-        const double frac = area / (MY_PI * r * r);
-        k = rho_cd * r * frac * std::sqrt(vx * vx + vy * vy);
+  if (nlocal > 0) {
+    const bool spin = c_spin > 0.0;
+    const Wet::PassFn pass = Wet::pick_pass(c_lin > 0.0, c_quad > 0.0, spin);
+    const Wet::ApplyFn apply = spin ? Wet::apply_1 : Wet::apply_0;
+    const double *x = atom->x[0], *v = atom->v[0], *w = spin ? atom->omega[0] : nullptr;
+    double *f = atom->f[0], *t = spin ? atom->torque[0] : nullptr;
+    const double *radius = atom->radius;
+    const int *mask = atom->mask;
+    const double wg = rho_w * grav;
+    // 0.5 rho_w C_D times 2 (the wetted width 2 r frac), hoisted: the same
+    // product the per-disc formula forms first
+    const double rho_cd = 0.5 * rho_w * c_quad * 2.0;
+    const Wet::Coeff cf = {level, wg, rho_cd, c_lin, c_spin};
+    Wet::Block b;
+
+    for (int i0 = 0; i0 < nlocal; i0 += Wet::N) {
+      const int n = std::min(Wet::N, nlocal - i0);
+      pass(cf, i0, n, x, v, w, radius, b);
+      for (int j = 0; j < n; j++) {
+        const int i = i0 + j;
+        const double r = radius[i], d = b.d[j];
+        if (!(mask[i] & groupbit) || d >= r) {
+          // dry (or not of the group): nothing
+          b.bx[j] = b.by[j] = b.em[j] = b.tq[j] = b.wet[j] = 0.0;
+          continue;
+        }
+        b.wet[j] = 1.0;
+        if (d <= -r) continue;    // under water: the whole disc, done
+        // at the water line: the submerged segment
+        const double vx = v[3 * i], vy = v[3 * i + 1];
+        double area, moment, k = 0.0;
+        submerged(r, d, area, moment);
+        if (c_quad > 0.0) {
+          const double frac = area / (MY_PI * r * r);
+          k = rho_cd * r * frac * b.speed[j];
+        }
+        double bx = 0.0, by = wg * area;
+        if (c_lin > 0.0) {
+          bx -= c_lin * area * vx;
+          by -= c_lin * area * vy;
+        }
+        if (c_quad > 0.0) {
+          // quadratic drag on the wetted width 2 r frac: k = 1/2 rho_w C_D 2 r frac |v|
+          bx -= k * vx;
+          by -= k * vy;
+        }
+        b.bx[j] = bx;
+        b.by[j] = by;
+        b.em[j] = wg * moment;
+        b.tq[j] = spin ? c_spin * area * r * r * w[3 * i + 2] : 0.0;
+      }
+      apply(i0, n, f, t, b);
+      for (int j = 0; j < n; j++) {
+        fx += b.bx[j];
+        fy += b.by[j];
+        energy += b.em[j];
+        nsub += b.wet[j];
       }
     }
-    double bx = 0.0, by = wg * area;
-    if (c_lin > 0.0) {
-      bx -= c_lin * area * vx;
-      by -= c_lin * area * vy;
-    }
-    if (c_quad > 0.0) {
-      // quadratic drag on the wetted width 2 r frac: k = 1/2 rho_w C_D 2 r frac |v|
-      bx -= k * vx;
-      by -= k * vy;
-    }
-    if (c_spin > 0.0) t[3 * i + 2] -= c_spin * area * r * r * w[3 * i + 2];
-    f[3 * i] += bx;
-    f[3 * i + 1] += by;
-    fx += bx;
-    fy += by;
-    energy += wg * moment;
-    nsub += 1.0;
   }
   local[0] = energy;
   local[1] = fx;

@@ -33,7 +33,8 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixIcedemFeed::FixIcedemFeed(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), tramp(0.0), time_origin(0), dtv(0.0), dtf(0.0), xorig(nullptr)
+    Fix(lmp, narg, arg), tramp(0.0), time_origin(0), dtv(0.0), dtf(0.0), xorig(nullptr),
+    members_nlocal(-1)
 {
   const char *usage = "fix ID group icedem/feed VX VY [ramp T]  (VX, VY: speed or NULL)";
   if (domain->dimension != 2)
@@ -87,7 +88,39 @@ FixIcedemFeed::~FixIcedemFeed()
 
 int FixIcedemFeed::setmask()
 {
-  return INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | POST_NEIGHBOR;
+}
+
+/* ----------------------------------------------------------------------
+   the local indices of the group's discs, in index order: the group is a
+   small part of the discs (the pushed back block), and owned atoms change
+   places only when atoms migrate or are sorted (before a neighbour build:
+   post_neighbor) or between runs (setup)
+------------------------------------------------------------------------- */
+
+void FixIcedemFeed::find_members()
+{
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  members.clear();
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) members.push_back(i);
+  members_nlocal = nlocal;
+}
+
+void FixIcedemFeed::setup(int /*vflag*/)
+{
+  find_members();
+}
+
+void FixIcedemFeed::setup_post_neighbor()
+{
+  find_members();
+}
+
+void FixIcedemFeed::post_neighbor()
+{
+  find_members();
 }
 
 void FixIcedemFeed::init()
@@ -135,10 +168,8 @@ void FixIcedemFeed::initial_integrate(int /*vflag*/)
   motion(elapsed(), disp, speed);
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const double *rmass = atom->rmass;
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+  if (members_nlocal != atom->nlocal) find_members();
+  for (const int i : members) {
     double xold[3] = {x[i][0], x[i][1], x[i][2]};
     for (int k = 0; k < 2; k++) {
       if (pushed[k]) {
@@ -160,10 +191,8 @@ void FixIcedemFeed::final_integrate()
   if (pushed[0] && pushed[1]) return;
   double **v = atom->v, **f = atom->f;
   const double *rmass = atom->rmass;
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+  if (members_nlocal != atom->nlocal) find_members();
+  for (const int i : members) {
     const double dtfm = dtf / rmass[i];
     for (int k = 0; k < 2; k++)
       if (!pushed[k]) v[i][k] += dtfm * f[i][k];

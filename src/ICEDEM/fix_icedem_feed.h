@@ -14,6 +14,8 @@ FixStyle(icedem/feed,FixIcedemFeed);
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 // A rigidly pushed group of discs (an inflow boundary): the given velocity
@@ -26,6 +28,9 @@ class FixIcedemFeed : public Fix {
   ~FixIcedemFeed() override;
   int setmask() override;
   void init() override;
+  void setup(int) override;
+  void setup_post_neighbor() override;
+  void post_neighbor() override;
   void initial_integrate(int) override;
   void final_integrate() override;
   void reset_dt() override;
@@ -51,6 +56,10 @@ class FixIcedemFeed : public Fix {
   bigint time_origin;   // step at which the feed starts (t = 0)
   double dtv, dtf;
   double **xorig;       // per atom: unwrapped position at the time origin (pushed components)
+  std::vector<int> members;    // local indices of the group's discs (find_members)
+  int members_nlocal;          // nlocal when members was found
+
+  void find_members();
 
   void motion(double t, double *disp, double *speed) const;
   double elapsed() const;

@@ -22,6 +22,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -333,6 +334,14 @@ void FixIcedemWall::contact(int i, int k, const Vec2 &d, const double *vw, bool 
   ncontact_local += 1.0;
 }
 
+// a cleared slot's spring: +0.0 (not -0.0: clearing that would change a bit)
+inline bool FixIcedemWall::slot_free(double x)
+{
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof(b));
+  return b == 0;
+}
+
 /* ---------------------------------------------------------------------- */
 
 // a disc outside the group (e.g. a dynamic group: off a friction patch)
@@ -396,14 +405,47 @@ void FixIcedemWall::post_force(int /*vflag*/)
   if (wallstyle == PLANE) {
     const double vw[2] = {0.0, 0.0};
     const double px = ppoint[0], py = ppoint[1], nx = pnormal[0], ny = pnormal[1];
-    for (int i = 0; i < nlocal; i++) {
+    // distance of the centre from the plane, > 0 on the discs' side; in the
+    // operation order of region plane's (with its zero z term)
+    auto plane_dot = [=](const double *xc) {
+      return (xc[0] - px) * nx + (xc[1] - py) * ny + xc[2] * 0.0;
+    };
+    // a first pass without calls (few discs touch the bed) picks the discs
+    // with anything to do: in contact, behind the plane, outside the group,
+    // or with a friction history to clear; for all others the loop below
+    // would only clear a free slot
+    if ((int) near.size() < nlocal) near.resize(atom->nmax);
+    int nnear = 0;
+    if (nlocal > 0) {
+      const double *x0 = x[0];
+      int *list = near.data();
+      const int bit = groupbit;
+      if (friction) {
+        const double *xi0 = xi[0];    // nslot = 1
+        const int *wid0 = wid[0];
+        for (int i = 0; i < nlocal; i++) {
+          const double dot = plane_dot(x0 + 3 * i);
+          const bool busy = !(mask[i] & bit) | !(dot >= radius[i]) | (wid0[i] != -1) |
+              !slot_free(xi0[i]);
+          list[nnear] = i;    // kept only if busy (no branch)
+          nnear += busy;
+        }
+      } else {
+        for (int i = 0; i < nlocal; i++) {
+          const double dot = plane_dot(x0 + 3 * i);
+          const bool busy = !(mask[i] & bit) | !(dot >= radius[i]);
+          list[nnear] = i;
+          nnear += busy;
+        }
+      }
+    }
+    for (int n = 0; n < nnear; n++) {
+      const int i = near[n];
       if (!(mask[i] & groupbit)) {
         forget(i);
         continue;
       }
-      // distance of the centre from the plane, > 0 on the discs' side; in
-      // the operation order of region plane's (with its zero z term)
-      const double dot = (x[i][0] - px) * nx + (x[i][1] - py) * ny + x[i][2] * 0.0;
+      const double dot = plane_dot(x[i]);
       if (dot < radius[i] && dot >= 0.0) {
         const Vec2 d(-(dot * nx), -(dot * ny));
         contact(i, 0, d, vw, update_history);

@@ -15,6 +15,8 @@ FixStyle(icedem/wall,FixIcedemWall);
 #include "fix.h"
 #include "icedem_kernel.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixIcedemWall : public Fix {
@@ -73,6 +75,8 @@ class FixIcedemWall : public Fix {
   void wall_positions(double &wlo, double &whi) const;
   void check_planes_in_box(double wlo, double whi);
   void clear_slot(int i, int k);
+  static bool slot_free(double x);
+  std::vector<int> near;            // plane: the discs post_force has to look at
   void forget(int i);
   void behind(int i);
   void check_behind();

@@ -31,6 +31,17 @@ namespace ICEDEM {
 #define ICEDEM_INLINE inline
 #endif
 
+// a function compiled for AVX-512 and AVX2 (+FMA) besides the baseline; the
+// loader picks the best one the CPU has (GCC function multi-versioning), so a
+// plugin built on one machine runs on any x86-64 (-ffp-contract=off: every
+// version does the same arithmetic).  Other compilers get the plain build.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__) && \
+    !defined(ICEDEM_NO_CLONES)
+#define ICEDEM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ICEDEM_CLONES
+#endif
+
 using Vec2 = Eigen::Matrix<double, 2, 1, Eigen::DontAlign>;
 
 // ---- unit complex numbers as rotations -----------------------------------

@@ -250,3 +250,61 @@ fix b all icedem/buoyancy 0 1025 9.81
 """
     rc, out = run_lmp(d, tmp_path, check=False)
     assert "requires a 2d simulation" in (lammps_error(out) or "")
+
+
+def test_many_discs_match_the_per_disc_formulas(tmp_path):
+    """700 discs in random order (the fix works in blocks of 256): dry, at the
+    water line and under water, half of them outside the fix's group, random
+    velocities and spins.  Forces, torques and the fix's sums after setup equal
+    the per-disc formulas (doc/model.md §4) evaluated here with numpy, to
+    rounding (the fix's block pass and its sums in disc order change nothing)."""
+    rng = np.random.default_rng(7)
+    n, level, c_lin, c_d, c_spin = 700, 0.3, 100.0, 1.0, 50.0
+    r = rng.uniform(0.5, 1.0, n)
+    x = np.column_stack([np.arange(n) * 2.5, level + rng.uniform(-2.0, 2.0, n)])
+    vel = rng.normal(0.0, 2.0, (n, 3))
+    types = rng.integers(1, 3, n)
+    data = write_data(tmp_path / "m.data", x, r, box=(-5, 2.5 * n + 5, -10, 10), vel=vel,
+                      types=types)
+    out = run_lmp(deck_header(boundary="f f p") + f"""
+read_data {data}
+set group all density/disc {RHO}
+pair_style zero 1.0
+pair_coeff * *
+bond_style zero
+bond_coeff *
+group wet type 2
+fix b wet icedem/buoyancy {level} {RHO_W} {G} drag/linear {c_lin} drag/quadratic {c_d} drag/spin {c_spin}
+dump d all custom 1 forces.dump id fx fy tqz
+dump_modify d sort id format float %.17g
+thermo_style custom step f_b f_b[1] f_b[2] f_b[3]
+thermo_modify format float %.17g
+run 0
+""", tmp_path)[1]
+    rows = np.loadtxt(tmp_path / "forces.dump", skiprows=9)
+    f, tq = rows[:, 1:3], rows[:, 3]
+    d = x[:, 1] - level
+    inside = types == 2
+    full = d <= -r
+    part = (np.abs(d) < r) & inside
+    assert full[inside].sum() > 100 and part.sum() > 100 and (d[inside] >= r[inside]).sum() > 50
+    a = np.where(full, math.pi * r * r, 0.0)
+    h2 = np.clip(r * r - d * d, 0.0, None)
+    a = np.where(part, r * r * np.arccos(np.clip(d / r, -1, 1)) - d * np.sqrt(h2), a)
+    a = np.where(inside & (d < r), a, 0.0)
+    moment = np.where(part, 2.0 / 3.0 * h2 * np.sqrt(h2) - d * a, -d * a)
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    k = 0.5 * RHO_W * c_d * 2.0 * r * (a / (math.pi * r * r)) * speed
+    fx = -c_lin * a * vel[:, 0] - k * vel[:, 0]
+    fy = RHO_W * G * a - c_lin * a * vel[:, 1] - k * vel[:, 1]
+    tz = -c_spin * a * r * r * vel[:, 2]
+    assert np.all(f[~inside] == 0.0) and np.all(tq[~inside] == 0.0)
+    np.testing.assert_allclose(f[:, 0], fx, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(f[:, 1], fy, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(tq, tz, rtol=1e-12, atol=1e-9)
+    cols, t = thermo(out)[-1]
+    wet = inside & (d < r)
+    assert t[-1, cols.index("f_b[3]")] == wet.sum()
+    assert t[-1, cols.index("f_b[1]")] == pytest.approx(fx.sum(), rel=1e-12)
+    assert t[-1, cols.index("f_b[2]")] == pytest.approx(fy.sum(), rel=1e-12)
+    assert t[-1, cols.index("f_b")] == pytest.approx(RHO_W * G * moment[wet].sum(), rel=1e-12)
