@@ -20,6 +20,7 @@
 #include "fix_icedem_contact_history.h"
 #include "fix_icedem_creep.h"
 #include "fix_icedem_feed.h"
+#include "fix_icedem_gravity.h"
 #include "fix_icedem_nve.h"
 #include "fix_icedem_wall.h"
 #include "icedem_create_beams.h"
@@ -108,6 +109,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
                       "ICEDEM " ICEDEM_VERSION " walls and bed (planes or region), contact law + friction");
   r.v2<FixIcedemFeed>("fix", "icedem/feed",
                       "ICEDEM " ICEDEM_VERSION " inflow: a group pushed rigidly at a ramped speed");
+  r.v2<FixIcedemGravity>("fix", "icedem/gravity",
+                         "ICEDEM " ICEDEM_VERSION " gravity along -y (fix gravity G vector 0 -1 0, one pass)");
   r.v2<ComputeIcedemFragments>("compute", "icedem/fragments",
                                "ICEDEM " ICEDEM_VERSION " fragments of the beam network");
   r.v2<ComputeIcedemBeams>("compute", "icedem/beams",
