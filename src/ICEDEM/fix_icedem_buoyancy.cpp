@@ -7,7 +7,7 @@
    water drag on velocity and linear drag on spin, for discs of the group
    below a water level that may change with time (equal-style variable).
    Gravity acts along -y (fix gravity ... vector 0 -1 0), the water surface
-   is the line y = level.  Discs entirely above water cost one compare.
+   is the line y = level (blocks of discs, SIMD where it can: see Wet below).
 ------------------------------------------------------------------------- */
 
 #include "fix_icedem_buoyancy.h"
@@ -56,18 +56,18 @@ inline void submerged(double r, double d, double &area, double &moment)
 // The per-step work in blocks of discs, SIMD where it can be: pass() gives
 // each disc of a block the forces of a fully submerged disc (area pi r^2)
 // whatever its depth, in the operations and order of the per-disc formulas;
-// post_force then clears them for the dry discs and puts in the exact
-// segment of the few discs at the water line, and apply() adds the forces.
-// The sums follow in disc order, so every number is the one of a plain loop
-// over the discs, bit for bit (a dry disc adds +0.0 to a sum that starts at
-// +0.0: no change).
+// post_force then, disc by disc, clears them for the dry discs, puts in the
+// exact segment of the few at the water line and adds to the sums (in disc
+// order), and apply() adds the forces (+0.0 for a dry disc: no change, as a
+// force that starts from +0.0 and is only added to is never -0.0), so every
+// number is the one of a plain loop over the discs, bit for bit.
 namespace Wet {
 constexpr int N = 256;
 struct Coeff {
   double level, wg, rho_cd, c_lin, c_spin;
 };
 struct Block {
-  double d[N], speed[N], bx[N], by[N], em[N], tq[N], wet[N];
+  double d[N], speed[N], bx[N], by[N], em[N], tq[N];
 };
 
 template <bool LIN, bool QUAD, bool SPIN>
@@ -262,6 +262,30 @@ void FixIcedemBuoyancy::post_force(int /*vflag*/)
     const double rho_cd = 0.5 * rho_w * c_quad * 2.0;
     const Wet::Coeff cf = {level, wg, rho_cd, c_lin, c_spin};
     Wet::Block b;
+    // a disc cut by the water line: the submerged segment
+    auto water_line = [&](int i, int j, double r, double d, Wet::Block &blk) {
+      const double vx = v[3 * i], vy = v[3 * i + 1];
+      double area, moment, k = 0.0;
+      submerged(r, d, area, moment);
+      if (c_quad > 0.0) {
+        const double frac = area / (MY_PI * r * r);
+        k = rho_cd * r * frac * blk.speed[j];
+      }
+      double bx = 0.0, by = wg * area;
+      if (c_lin > 0.0) {
+        bx -= c_lin * area * vx;
+        by -= c_lin * area * vy;
+      }
+      if (c_quad > 0.0) {
+        // quadratic drag on the wetted width 2 r frac: k = 1/2 rho_w C_D 2 r frac |v|
+        bx -= k * vx;
+        by -= k * vy;
+      }
+      blk.bx[j] = bx;
+      blk.by[j] = by;
+      blk.em[j] = wg * moment;
+      blk.tq[j] = spin ? c_spin * area * r * r * w[3 * i + 2] : 0.0;
+    };
 
     for (int i0 = 0; i0 < nlocal; i0 += Wet::N) {
       const int n = std::min(Wet::N, nlocal - i0);
@@ -271,41 +295,16 @@ void FixIcedemBuoyancy::post_force(int /*vflag*/)
         const double r = radius[i], d = b.d[j];
         if (!(mask[i] & groupbit) || d >= r) {
           // dry (or not of the group): nothing
-          b.bx[j] = b.by[j] = b.em[j] = b.tq[j] = b.wet[j] = 0.0;
+          b.bx[j] = b.by[j] = b.em[j] = b.tq[j] = 0.0;
           continue;
         }
-        b.wet[j] = 1.0;
-        if (d <= -r) continue;    // under water: the whole disc, done
-        // at the water line: the submerged segment
-        const double vx = v[3 * i], vy = v[3 * i + 1];
-        double area, moment, k = 0.0;
-        submerged(r, d, area, moment);
-        if (c_quad > 0.0) {
-          const double frac = area / (MY_PI * r * r);
-          k = rho_cd * r * frac * b.speed[j];
-        }
-        double bx = 0.0, by = wg * area;
-        if (c_lin > 0.0) {
-          bx -= c_lin * area * vx;
-          by -= c_lin * area * vy;
-        }
-        if (c_quad > 0.0) {
-          // quadratic drag on the wetted width 2 r frac: k = 1/2 rho_w C_D 2 r frac |v|
-          bx -= k * vx;
-          by -= k * vy;
-        }
-        b.bx[j] = bx;
-        b.by[j] = by;
-        b.em[j] = wg * moment;
-        b.tq[j] = spin ? c_spin * area * r * r * w[3 * i + 2] : 0.0;
-      }
-      apply(i0, n, f, t, b);
-      for (int j = 0; j < n; j++) {
+        if (!(d <= -r)) water_line(i, j, r, d, b);
         fx += b.bx[j];
         fy += b.by[j];
         energy += b.em[j];
-        nsub += b.wet[j];
+        nsub += 1.0;
       }
+      apply(i0, n, f, t, b);
     }
   }
   local[0] = energy;

@@ -21,6 +21,7 @@
 #include "region.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -389,6 +390,40 @@ void FixIcedemWall::check_behind()
                id, first, plane_name());
 }
 
+/* ----------------------------------------------------------------------
+   plane wall, first pass: busy[j] = 1 for the discs with anything to do (in
+   contact or behind the plane, outside the group, or a friction history to
+   clear), with post_force's distance (same operations); no branch, so that
+   the loop is SIMD
+------------------------------------------------------------------------- */
+
+namespace {
+struct PlaneCoeff {
+  double px, py, nx, ny;
+  int groupbit;
+};
+constexpr int PLANE_BLOCK = 256;
+
+template <bool HIST>
+ICEDEM_CLONES void plane_busy(const PlaneCoeff &c, int i0, int n, const double *__restrict x,
+                              const double *__restrict radius, const int *__restrict mask,
+                              const double *__restrict xi, const int *__restrict wid,
+                              unsigned char *__restrict busy)
+{
+  for (int j = 0; j < n; j++) {
+    const int i = i0 + j;
+    const double dot = (x[3 * i] - c.px) * c.nx + (x[3 * i + 1] - c.py) * c.ny + x[3 * i + 2] * 0.0;
+    int b = ((mask[i] & c.groupbit) == 0) | !(dot >= radius[i]);
+    if (HIST) {
+      uint64_t bits;
+      std::memcpy(&bits, xi + i, sizeof(bits));
+      b |= (wid[i] != -1) | (bits != 0);
+    }
+    busy[j] = (unsigned char) b;
+  }
+}
+}    // namespace
+
 void FixIcedemWall::post_force(int /*vflag*/)
 {
   double **x = atom->x;
@@ -418,24 +453,18 @@ void FixIcedemWall::post_force(int /*vflag*/)
     int nnear = 0;
     if (nlocal > 0) {
       const double *x0 = x[0];
+      const double *xi0 = friction ? xi[0] : nullptr;    // nslot = 1
+      const int *wid0 = friction ? wid[0] : nullptr;
+      const PlaneCoeff pc = {px, py, nx, ny, groupbit};
       int *list = near.data();
-      const int bit = groupbit;
-      if (friction) {
-        const double *xi0 = xi[0];    // nslot = 1
-        const int *wid0 = wid[0];
-        for (int i = 0; i < nlocal; i++) {
-          const double dot = plane_dot(x0 + 3 * i);
-          const bool busy = !(mask[i] & bit) | !(dot >= radius[i]) | (wid0[i] != -1) |
-              !slot_free(xi0[i]);
-          list[nnear] = i;    // kept only if busy (no branch)
-          nnear += busy;
-        }
-      } else {
-        for (int i = 0; i < nlocal; i++) {
-          const double dot = plane_dot(x0 + 3 * i);
-          const bool busy = !(mask[i] & bit) | !(dot >= radius[i]);
-          list[nnear] = i;
-          nnear += busy;
+      unsigned char busy[PLANE_BLOCK];
+      for (int i0 = 0; i0 < nlocal; i0 += PLANE_BLOCK) {
+        const int n = std::min(PLANE_BLOCK, nlocal - i0);
+        if (xi0) plane_busy<true>(pc, i0, n, x0, radius, mask, xi0, wid0, busy);
+        else plane_busy<false>(pc, i0, n, x0, radius, mask, xi0, wid0, busy);
+        for (int j = 0; j < n; j++) {
+          list[nnear] = i0 + j;    // kept only if busy (no branch)
+          nnear += busy[j];
         }
       }
     }
