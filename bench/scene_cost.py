@@ -20,7 +20,7 @@ The variants are edits of the deck's text (commands commented out), so the
 deck itself stays the main example.  Phase 2 is the sum of the segments'
 loop times ("Loop time of"), its disc-steps the sum of atoms x steps.
 
-    .venv/bin/python bench/scene_cost.py [--rounds 3] [--steps 10000] [--np 2]
+    .venv/bin/python bench/scene_cost.py [--rounds 3] [--steps 10000] [--np 2] [--variants full,bare]
 
 --paired full,bare runs just those two variants, started together in each
 round (1 rank each unless --np), so that both share the machine's state (on a
@@ -102,6 +102,8 @@ def main(argv=None):
     ap.add_argument("--np", type=int, default=None, help="ranks per run (default 2; 1 paired)")
     ap.add_argument("--paired", default=None, help="two variants run together, e.g. full,bare")
     ap.add_argument("--deck", default=str(EX / "in.glacier"))
+    ap.add_argument("--variants", default=None,
+                    help="only these variants, e.g. full,bare (interleaved protocol)")
     a = ap.parse_args(argv)
     if a.np is None:
         a.np = 1 if a.paired else 2
@@ -112,6 +114,8 @@ def main(argv=None):
             shutil.copy(EX / f, wd)
         subprocess.run([py, "make_glacier.py"], cwd=wd, check=True, capture_output=True)
         decks = variants(Path(a.deck).read_text())
+        if a.variants:
+            decks = {k: decks[k] for k in a.variants.split(",")}
         run = lambda name: run_deck(decks[name], wd, nprocs=a.np,  # noqa: E731
                                     name=f"in.{name.strip('-')}", log="none",
                                     variables={"settle": a.settle, "steps": a.steps, "python": py},

@@ -41,12 +41,13 @@ __all__ = ["Plan", "PlanError", "make_plan", "measure_rate", "time_run", "BENCH_
 # the plan's check against real runs in doc/material.md used it)
 BENCH_RATE = 7.7e6
 # whole scene against the bare lattice, per disc and core: the glacier (contacts with
-# friction, creep every 10 steps, buoyancy, walls, fragments, melt and export of calved
-# pieces, balance, dumps) runs at 0.78 of the bare deck's disc-steps/s on 2 ranks
-# (bench/scene_cost.py, four interleaved rounds, 18 Dec, the 900 m glacier; 0.82-0.87
-# paired on 1 rank; the 300 m deck without the export: 0.85; 0.72 before fix
-# icedem/feed and the bed plane: doc/benchmarks.md)
-SCENE_FACTOR = {"bare": 1.0, "full": 0.8}
+# friction, creep every 225 steps, buoyancy, walls, fragments, melt and export of calved
+# pieces, balance, dumps) runs at 0.91-0.93 of the bare deck's disc-steps/s on 2 ranks
+# (bench/scene_cost.py --variants full,bare, four interleaved rounds, twice, 18 Dec
+# 05:03-05:09, the 900 m glacier; 0.91-0.92 paired on 1 rank; 0.81-0.83 in the same
+# session before the cheaper buoyancy, wall, feed and fix icedem/gravity; 0.72 before
+# fix icedem/feed and the bed plane: doc/benchmarks.md)
+SCENE_FACTOR = {"bare": 1.0, "full": 0.9}
 # parallel efficiency per core: 0.89-0.96 measured from 1 to 2 ranks at 1e5 discs
 # (doc/benchmarks.md); beyond 2 cores not measured (the same value is assumed)
 EFFICIENCY = {1: 1.0, 2: 0.92}
