@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -380,6 +381,14 @@ void FixIcedemWall::contact(int i, int k, const Vec2 &d, const double *vw, bool 
   ncontact_local += 1.0;
 }
 
+// a cleared slot's spring: +0.0 (not -0.0: clearing that would change a bit)
+inline bool FixIcedemWall::slot_free(double x)
+{
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof(b));
+  return b == 0;
+}
+
 /* ---------------------------------------------------------------------- */
 
 // a disc outside the group (e.g. a dynamic group: off a friction patch)
@@ -428,6 +437,40 @@ void FixIcedemWall::check_behind()
                id, first, plane_name());
 }
 
+/* ----------------------------------------------------------------------
+   plane wall, first pass: busy[j] = 1 for the discs with anything to do (in
+   contact or behind the plane, outside the group, or a friction history to
+   clear), with post_force's distance (same operations); no branch, so that
+   the loop is SIMD
+------------------------------------------------------------------------- */
+
+namespace {
+struct PlaneCoeff {
+  double px, py, nx, ny;
+  int groupbit;
+};
+constexpr int PLANE_BLOCK = 256;
+
+template <bool HIST>
+ICEDEM_CLONES void plane_busy(const PlaneCoeff &c, int i0, int n, const double *__restrict x,
+                              const double *__restrict radius, const int *__restrict mask,
+                              const double *__restrict xi, const int *__restrict wid,
+                              unsigned char *__restrict busy)
+{
+  for (int j = 0; j < n; j++) {
+    const int i = i0 + j;
+    const double dot = (x[3 * i] - c.px) * c.nx + (x[3 * i + 1] - c.py) * c.ny + x[3 * i + 2] * 0.0;
+    int b = ((mask[i] & c.groupbit) == 0) | !(dot >= radius[i]);
+    if (HIST) {
+      uint64_t bits;
+      std::memcpy(&bits, xi + i, sizeof(bits));
+      b |= (wid[i] != -1) | (bits != 0);
+    }
+    busy[j] = (unsigned char) b;
+  }
+}
+}    // namespace
+
 void FixIcedemWall::post_force(int /*vflag*/)
 {
   double **x = atom->x;
@@ -449,14 +492,41 @@ void FixIcedemWall::post_force(int /*vflag*/)
   if (wallstyle == PLANE) {
     const double vw[2] = {0.0, 0.0};
     const double px = ppoint[0], py = ppoint[1], nx = pnormal[0], ny = pnormal[1];
-    for (int i = 0; i < nlocal; i++) {
+    // distance of the centre from the plane, > 0 on the discs' side; in the
+    // operation order of region plane's (with its zero z term)
+    auto plane_dot = [=](const double *xc) {
+      return (xc[0] - px) * nx + (xc[1] - py) * ny + xc[2] * 0.0;
+    };
+    // a first pass without calls (few discs touch the bed) picks the discs
+    // with anything to do: in contact, behind the plane, outside the group,
+    // or with a friction history to clear; for all others the loop below
+    // would only clear a free slot
+    if ((int) near.size() < nlocal) near.resize(atom->nmax);
+    int nnear = 0;
+    if (nlocal > 0) {
+      const double *x0 = x[0];
+      const double *xi0 = friction ? xi[0] : nullptr;    // nslot = 1
+      const int *wid0 = friction ? wid[0] : nullptr;
+      const PlaneCoeff pc = {px, py, nx, ny, groupbit};
+      int *list = near.data();
+      unsigned char busy[PLANE_BLOCK];
+      for (int i0 = 0; i0 < nlocal; i0 += PLANE_BLOCK) {
+        const int n = std::min(PLANE_BLOCK, nlocal - i0);
+        if (xi0) plane_busy<true>(pc, i0, n, x0, radius, mask, xi0, wid0, busy);
+        else plane_busy<false>(pc, i0, n, x0, radius, mask, xi0, wid0, busy);
+        for (int j = 0; j < n; j++) {
+          list[nnear] = i0 + j;    // kept only if busy (no branch)
+          nnear += busy[j];
+        }
+      }
+    }
+    for (int n = 0; n < nnear; n++) {
+      const int i = near[n];
       if (!(mask[i] & groupbit)) {
         forget(i);
         continue;
       }
-      // distance of the centre from the plane, > 0 on the discs' side; in
-      // the operation order of region plane's (with its zero z term)
-      const double dot = (x[i][0] - px) * nx + (x[i][1] - py) * ny + x[i][2] * 0.0;
+      const double dot = plane_dot(x[i]);
       if (dot < radius[i] && dot >= 0.0) {
         const Vec2 d(-(dot * nx), -(dot * ny));
         contact(i, 0, d, vw, update_history);
