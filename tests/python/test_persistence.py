@@ -62,6 +62,13 @@ WALLS = ("fix 1 all icedem/nve\n"
          "move 0.01 -0.01\n"
          "fix lid all icedem/wall ks 1.0e4 gamma 10.0 yplane NULL 14.0 move 0.0 -0.05\n"
          "fix slope all icedem/wall ks 1.0e4 gamma 10.0 friction 0.4 300.0 plane 14.0 3.0 -1.0 0.05\n")
+# the floor as a polyline bed with a bump and a valley (friction histories per
+# segment and vertex), just below the lowest discs
+POLY = ("fix 1 all icedem/nve\n"
+        "fix grav all gravity 0.5 vector 0 -1 0\n"
+        "fix floor all icedem/wall ks 1.0e4 gamma 10.0 friction 0.5 400.0 30.0 "
+        "polyline 5 -3.0 -0.8 3.0 -0.52 7.0 -0.65 10.0 -0.55 16.0 -0.9\n"
+        "fix sides all icedem/wall ks 1.0e4 gamma 10.0 xplane -2.0 15.0\n")
 FEED = ("group back id 1:28\n"
         "group rest subtract all back\n"
         "fix 1 rest icedem/nve\n"
@@ -93,6 +100,9 @@ CASES = [
           nprocs=2, splits=(100,)),
     _case("walls", fixes=WALLS, boundary="f f p",
           thermo_extra=" f_floor f_sides f_lid f_slope f_slope[6]"),
+    _case("walls-polyline", fixes=POLY, boundary="f f p", thermo_extra=" f_floor f_floor[6]"),
+    _case("walls-polyline-2ranks", fixes=POLY, boundary="f f p",
+          thermo_extra=" f_floor f_floor[6]", nprocs=2),
     _case("feed", fixes=FEED, boundary="f f p",
           thermo_extra=" f_push[1] f_push[2] f_push[3] f_push[4]"),
     # a NULL component is integrated by velocity Verlet: undamped, as nve-verlet above
@@ -181,6 +191,8 @@ def test_split_and_restart_are_bitwise(tmp_path, case):
         # the case is not trivial: things happen after the split
         cols, rows = thermo(out_a)[-1]
         assert rows[-1][cols.index("KinEng")] > 0.0
+        if "polyline" in case["name"]:      # discs on the polyline floor after the split
+            assert rows[-1][cols.index("f_floor")] > 0.0, rows[-1]
         if "creep" in case["name"]:
             c1, c2 = cols.index("f_creep[1]"), cols.index("f_creep[2]")
             half = rows[:, 0] == n
