@@ -7,7 +7,9 @@
 - run_lmp(): icedem.runtime.run_deck with the lmp of this environment on N
   MPI ranks, returning (rc, output)
 - thermo(): parse thermo blocks of a LAMMPS log into numpy arrays
-- in-process LAMMPS: icedem.runtime.lammps()
+- in-process LAMMPS: icedem.runtime.lammps(); open_discs() a few discs of
+  one radius in it (the wall tests), sorted_atoms() and fix_vector() to read
+  them back
 """
 
 import re
@@ -100,6 +102,50 @@ def run_lmp(deck, workdir, nprocs=1, check=True, name="in.test", timeout=600):
     ``icedem.runtime.run_deck`` as a subprocess."""
     r = run_deck(deck, workdir, nprocs=nprocs, check=check, name=name, timeout=timeout)
     return r.returncode, r.output
+
+
+def open_discs(workdir, x, radius, rho, beam, dt, vel=None, bonds=(), box=None,
+                boundary="f f p", data="discs.data"):
+    """In-process LAMMPS with discs of one radius at x (read from a data file
+    written into workdir), no pair forces (pair_style zero), the beam style
+    and coefficients of ``beam`` (deck text), fix icedem/nve, time step dt and
+    neighbour lists rebuilt as needed; the caller adds walls and runs."""
+    write_data(workdir / data, np.asarray(x, float), np.full(len(x), radius), bonds=bonds,
+               box=box, vel=vel)
+    L = lammps()
+    L.command(f"shell cd {workdir}")
+    L.commands_string(deck_header(boundary=boundary, cutoff=3.0) + f"read_data {data}\n"
+                      f"set group all density/disc {rho}\n"
+                      "pair_style zero 1.0\npair_coeff * *\n" + beam
+                      + f"fix nve all icedem/nve\ntimestep {dt}\n"
+                      "neighbor 0.3 bin\nneigh_modify every 1 delay 0 check yes\n")
+    return L
+
+
+def sorted_atoms(L, name, ncol=2):
+    """A per-atom array of an in-process LAMMPS in atom-ID order (the first
+    ncol columns of a per-atom vector quantity)."""
+    n = L.extract_global("nlocal")
+    ids = np.array(L.numpy.extract_atom("id")[:n])
+    a = np.array(L.numpy.extract_atom(name)[:n])
+    a = a[np.argsort(ids)]
+    return a[:, :ncol] if a.ndim == 2 else a
+
+
+def fix_vector(L, fid, i):
+    """Element i of fix fid's global vector."""
+    return L.extract_fix(fid, 0, 1, i)
+
+
+def glacier_thermo_lines(text):
+    """{step: last thermo line of that step} of a log of examples/glacier/in.glacier
+    (the 11 phase-2 columns), for digit-exact comparisons of two runs."""
+    out = {}
+    for line in text.splitlines():
+        w = line.split()
+        if len(w) == 11 and w[0].isdigit():
+            out[int(w[0])] = line.strip()
+    return out
 
 
 def lammps_error(output):

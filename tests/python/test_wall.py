@@ -14,8 +14,8 @@ import math
 import numpy as np
 import pytest
 
-from icedem_testlib import (deck_header, lammps, lammps_error, run_lmp, thermo_lines,
-                            write_data)
+from icedem_testlib import (deck_header, fix_vector, lammps_error, open_discs, run_lmp,
+                            sorted_atoms, thermo_lines, write_data)
 
 R = 0.5              # disc radius
 RHO = 1.0            # area density: disc mass m = pi r^2 = 0.785
@@ -31,29 +31,8 @@ BEAM = "bond_style icedem/beam\nbond_coeff 1 1.0e4 1.0e3 {smu} {bmu} 1e30\n"
 
 def _open(tmp_path, x, vel=None, bonds=(), box=(-5.0, 5.0, 0.0, 10.0), boundary="f f p",
           beam_damp=(5.0, 0.5)):
-    write_data(tmp_path / "wall.data", np.asarray(x, float), np.full(len(x), R), bonds=bonds,
-               box=box, vel=vel)
-    L = lammps()
-    L.command(f"shell cd {tmp_path}")
-    L.commands_string(deck_header(boundary=boundary, cutoff=3.0) + "read_data wall.data\n"
-                      f"set group all density/disc {RHO}\n"
-                      "pair_style zero 1.0\npair_coeff * *\n"
-                      + BEAM.format(smu=beam_damp[0], bmu=beam_damp[1])
-                      + f"fix nve all icedem/nve\ntimestep {DT}\n"
-                      "neighbor 0.3 bin\nneigh_modify every 1 delay 0 check yes\n")
-    return L
-
-
-def _atoms(L, name, ncol=2):
-    n = L.extract_global("nlocal")
-    ids = np.array(L.numpy.extract_atom("id")[:n])
-    a = np.array(L.numpy.extract_atom(name)[:n])
-    a = a[np.argsort(ids)]
-    return a[:, :ncol] if a.ndim == 2 else a
-
-
-def _fvec(L, fid, i):
-    return L.extract_fix(fid, 0, 1, i)
+    return open_discs(tmp_path, x, R, RHO, BEAM.format(smu=beam_damp[0], bmu=beam_damp[1]),
+                      DT, vel=vel, bonds=bonds, box=box, boundary=boundary, data="wall.data")
 
 
 def _fscalar(L, fid):
@@ -87,16 +66,16 @@ def test_static_overlap(tmp_path, wall):
     L.commands_string(f"fix g all gravity {G} vector {gvec} 0\n"
                       f"fix w all icedem/wall ks {KS} gamma {gamma} {style}\n"
                       "run 30000")
-    pos = _atoms(L, "x")[0]
+    pos = sorted_atoms(L, "x")[0]
     g = np.array([float(s) for s in gvec.split()])
     plane = {"ylo": 0.0, "yhi": 10.0, "xlo": -5.0, "region": 1.0}[wall]
     coord = pos[0] if wall == "xlo" else pos[1]
     h = abs(coord - plane)
     assert R - h == pytest.approx(delta, rel=1e-9)
     assert _fscalar(L, "w") == pytest.approx(0.5 * KS * (delta / R) ** 2, rel=1e-8)
-    fw = np.array([_fvec(L, "w", 0), _fvec(L, "w", 1)])
+    fw = np.array([fix_vector(L, "w", 0), fix_vector(L, "w", 1)])
     np.testing.assert_allclose(fw, MASS * G * g, atol=1e-9 * MASS * G)
-    assert _fvec(L, "w", 5) == 1.0
+    assert fix_vector(L, "w", 5) == 1.0
     L.close()
 
 
@@ -112,16 +91,16 @@ def test_restitution(tmp_path, gamma):
     L = _open(tmp_path, [[0.0, R + 0.01]], vel=[[0.0, -v0, 0.0]])
     L.commands_string(f"fix w all icedem/wall ks {KS} gamma {gamma} yplane 0.0 NULL\n"
                       "run 4000")
-    assert _fvec(L, "w", 5) == 0.0  # bounced off
-    vy = _atoms(L, "v")[0, 1]
+    assert fix_vector(L, "w", 5) == 0.0  # bounced off
+    vy = sorted_atoms(L, "v")[0, 1]
     k = KS / R ** 2
     zeta = gamma / (2.0 * math.sqrt(k * MASS))
     e = math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta ** 2))
     assert vy / v0 == pytest.approx(e, rel=0.01)
     # the dissipated energy (vector 3 = 5, damping) is the kinetic energy lost
     lost = 0.5 * MASS * (v0 ** 2 - vy ** 2)
-    assert _fvec(L, "w", 2) == pytest.approx(lost, rel=0.01)
-    assert _fvec(L, "w", 4) == _fvec(L, "w", 2) and _fvec(L, "w", 3) == 0.0
+    assert fix_vector(L, "w", 2) == pytest.approx(lost, rel=0.01)
+    assert fix_vector(L, "w", 4) == fix_vector(L, "w", 2) and fix_vector(L, "w", 3) == 0.0
     L.close()
 
 
@@ -158,9 +137,9 @@ def _bed(tmp_path, theta, mode, n=2, beam_damp=(5.0, 0.5), mu=MU, gt=GT):
 
 
 def _com(L, t):
-    m = _atoms(L, "rmass")
-    x = _atoms(L, "x")
-    v = _atoms(L, "v")
+    m = sorted_atoms(L, "rmass")
+    x = sorted_atoms(L, "x")
+    v = sorted_atoms(L, "v")
     return (m @ x @ t) / m.sum(), (m @ v @ t) / m.sum()
 
 
@@ -176,16 +155,16 @@ def test_cluster_sticks_below_mu(tmp_path, mode):
     s0, _ = _com(L, t)
     L.command("run 10000")
     s1, _ = _com(L, t)
-    slip1 = _fvec(L, "w", 3)
+    slip1 = fix_vector(L, "w", 3)
     L.command("run 10000")
     s2, v2 = _com(L, t)
     assert abs(s2 - s1) < 1e-3
     assert abs(s2 - s0) < 0.05
     assert abs(v2) < 1e-4
-    assert _fvec(L, "w", 3) - slip1 < 1e-4
+    assert fix_vector(L, "w", 3) - slip1 < 1e-4
     # static: the wall holds the downhill weight, 2 m g sin along the bed
     # (0.18 % short at 2 s, measured: the last slow relaxation of the springs)
-    fw = np.array([_fvec(L, "w", 0), _fvec(L, "w", 1)])
+    fw = np.array([fix_vector(L, "w", 0), fix_vector(L, "w", 1)])
     assert fw @ t == pytest.approx(2 * MASS * G * math.sin(theta), rel=5e-3)
     L.close()
 
@@ -205,7 +184,7 @@ def test_cluster_slides_above_mu(tmp_path, mode):
     a_ref = G * (math.sin(theta) - MU * math.cos(theta))
     assert a == pytest.approx(a_ref, rel=0.02)
     # the beam kept the discs from rolling: spin small against v / r
-    w = _atoms(L, "omega", 3)[:, 2]
+    w = sorted_atoms(L, "omega", 3)[:, 2]
     assert np.abs(w).max() < 0.05 * v2 / R
     L.close()
 
@@ -222,9 +201,9 @@ def test_single_disc_rolls(tmp_path, mode):
     _, v2 = _com(L, t)
     a = (v2 - v1) / 0.7
     assert a == pytest.approx(2.0 / 3.0 * G * math.sin(theta), rel=0.02)
-    w = _atoms(L, "omega", 3)[0, 2]
+    w = sorted_atoms(L, "omega", 3)[0, 2]
     assert -w * R == pytest.approx(v2, rel=0.02)  # rolling downhill = clockwise
-    assert _fvec(L, "w", 3) < 1e-3 * 0.5 * MASS * v2 ** 2
+    assert fix_vector(L, "w", 3) < 1e-3 * 0.5 * MASS * v2 ** 2
     L.close()
 
 
@@ -239,26 +218,26 @@ def test_slide_energy_balance(tmp_path):
     # xi = (mu fn - gt vt) / kt, a spurious stored energy when gt vt > mu fn
     L, _, _ = _bed(tmp_path, theta, "tilt", n=3, beam_damp=(0.0, 0.0), gt=0.0)
     gvec = G * np.array([math.sin(theta), -math.cos(theta)])
-    m = _atoms(L, "rmass")
+    m = sorted_atoms(L, "rmass")
 
     def total():
-        x, v = _atoms(L, "x"), _atoms(L, "v")
-        w = _atoms(L, "omega", 3)[:, 2]
+        x, v = sorted_atoms(L, "x"), sorted_atoms(L, "v")
+        w = sorted_atoms(L, "omega", 3)[:, 2]
         pe = -(m @ x @ gvec)
         ke = 0.5 * m @ (v * v).sum(1)
         kr = 0.25 * m @ (R * R * w * w)
         eb = L.get_thermo("ebond")
-        return pe + ke + kr + eb + _fscalar(L, "w") + _fvec(L, "w", 2)
+        return pe + ke + kr + eb + _fscalar(L, "w") + fix_vector(L, "w", 2)
 
     L.commands_string("thermo_style custom step ebond\nrun 0")
     e0 = total()
     for _ in range(5):
         L.command("run 2000")
         e = total()
-        diss = _fvec(L, "w", 2)
+        diss = fix_vector(L, "w", 2)
         assert abs(e - e0) < 1e-3 * diss
     assert diss > 5.0  # slid ~0.8 m: slip work mu m g cos * distance
-    assert _fvec(L, "w", 3) > 0.9 * diss
+    assert fix_vector(L, "w", 3) > 0.9 * diss
     L.close()
 
 
@@ -276,15 +255,16 @@ def test_moving_plane_compresses_disc(tmp_path):
                       "run 10000")
     t = 10000 * DT
     lid = H - V * t
-    y, vy = _atoms(L, "x")[0, 1], _atoms(L, "v")[0, 1]
+    y, vy = sorted_atoms(L, "x")[0, 1], sorted_atoms(L, "v")[0, 1]
     k = KS / R ** 2
     f_lid = -(k * (R - (lid - y)) + 10.0 * (vy - (-V)))     # on the disc, along y
     f_floor = k * (R - y) - 10.0 * vy
-    assert _fvec(L, "hi", 1) == pytest.approx(-f_lid, rel=1e-9)
-    assert _fvec(L, "lo", 1) == pytest.approx(-f_floor, rel=1e-9)
-    fy = _atoms(L, "f")[0, 1]
+    assert fix_vector(L, "hi", 1) == pytest.approx(-f_lid, rel=1e-9)
+    assert fix_vector(L, "lo", 1) == pytest.approx(-f_floor, rel=1e-9)
+    fy = sorted_atoms(L, "f")[0, 1]
     assert fy == pytest.approx(f_lid + f_floor, abs=1e-9 * abs(f_lid))
-    assert -_fvec(L, "hi", 1) - _fvec(L, "lo", 1) == pytest.approx(fy, abs=1e-9 * abs(f_lid))
+    assert -fix_vector(L, "hi", 1) - fix_vector(L, "lo", 1) == pytest.approx(
+        fy, abs=1e-9 * abs(f_lid))
     # squeezed by V t = 0.02 in total: about 0.01 each side, disc near the middle
     assert R - (lid - y) == pytest.approx(0.01, rel=0.05)
     assert R - y == pytest.approx(0.01, rel=0.05)
@@ -307,12 +287,12 @@ def test_moving_region_velocity(tmp_path):
                       f"fix g all gravity {G} vector 0 -1 0\n"
                       f"fix w all icedem/wall ks {KS} gamma {gamma} region floor\n"
                       "run 20000")
-    vy = _atoms(L, "v")[0, 1]
-    y = _atoms(L, "x")[0, 1]
+    vy = sorted_atoms(L, "v")[0, 1]
+    y = sorted_atoms(L, "x")[0, 1]
     assert vy == pytest.approx(V, rel=1e-6)
     floor = 1.0 + V * 20000 * DT
     assert floor + R - y == pytest.approx(delta, abs=1e-6)
-    assert _fvec(L, "w", 1) == pytest.approx(-MASS * G, rel=1e-6)
+    assert fix_vector(L, "w", 1) == pytest.approx(-MASS * G, rel=1e-6)
     L.close()
 
 
@@ -482,7 +462,7 @@ run 0
         e1 = L.get_thermo("pe")
         assert e1 < 1e-8 * e0
         assert _fscalar(L, "w") < 1e-8 * ew0 and _fscalar(L, "p") < 1e-8 * ew0
-        y = _atoms(L, "x")[:, 1]
+        y = sorted_atoms(L, "x")[:, 1]
         assert np.all(y >= R * (1 - 1e-4))        # lifted off to touching
     finally:
         L.close()
@@ -506,12 +486,12 @@ fix w all icedem/wall ks {KS} gamma 10.0 friction {MU} {KT} {GT} region drum
 fix hold all setforce 0.0 0.0 NULL
 run 20000
 """)
-        w = _atoms(L, "omega", 3)[0, 2]
+        w = sorted_atoms(L, "omega", 3)[0, 2]
         vdrum = OMEGA * RD
         print("disc surface speed", w * R, "drum surface speed", vdrum)
         assert w * R == pytest.approx(-vdrum, rel=0.01)
         # the centre did not move, the overlap is still delta
-        np.testing.assert_allclose(_atoms(L, "x")[0], [0.0, RD + R - delta], atol=1e-12)
+        np.testing.assert_allclose(sorted_atoms(L, "x")[0], [0.0, RD + R - delta], atol=1e-12)
     finally:
         L.close()
 
@@ -621,9 +601,9 @@ fix floor wet icedem/wall ks {KS} gamma 2.0 friction {MU} {KT} yplane 0.0 NULL
 fix push all addforce 2.0 0.0 0.0
 run 2000
 """)
-    fx_before = _fvec(L, "floor", 0)     # x force on the wall = friction load
+    fx_before = fix_vector(L, "floor", 0)     # x force on the wall = friction load
     L.command("run 2")                    # step 2001: out of the group; 2002: back
-    fx_after = _fvec(L, "floor", 0)
+    fx_after = fix_vector(L, "floor", 0)
     L.close()
     # rolling without slipping under a push F at the centre: friction F/3
     assert abs(fx_before) == pytest.approx(2.0 / 3.0, rel=0.05)

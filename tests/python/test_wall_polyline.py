@@ -15,8 +15,8 @@ import re
 import numpy as np
 import pytest
 
-from icedem_testlib import (deck_header, lammps, lammps_error, run_lmp, thermo_lines,
-                            write_data)
+from icedem_testlib import (deck_header, fix_vector, lammps, lammps_error, open_discs, run_lmp,
+                            sorted_atoms, thermo_lines, write_data)
 
 R = 0.5
 RHO = 1.0
@@ -34,28 +34,8 @@ def _poly(pts):
 
 def _open(tmp_path, x, vel=None, bonds=(), box=(-12.0, 12.0, -8.0, 8.0)):
     tmp_path.mkdir(parents=True, exist_ok=True)
-    write_data(tmp_path / "poly.data", np.asarray(x, float), np.full(len(x), R), bonds=bonds,
-               box=box, vel=vel)
-    L = lammps()
-    L.command(f"shell cd {tmp_path}")
-    L.commands_string(deck_header(boundary="f f p", cutoff=3.0) + "read_data poly.data\n"
-                      f"set group all density/disc {RHO}\n"
-                      "pair_style zero 1.0\npair_coeff * *\n" + BEAM
-                      + f"fix nve all icedem/nve\ntimestep {DT}\n"
-                      "neighbor 0.3 bin\nneigh_modify every 1 delay 0 check yes\n")
-    return L
-
-
-def _atoms(L, name, ncol=2):
-    n = L.extract_global("nlocal")
-    ids = np.array(L.numpy.extract_atom("id")[:n])
-    a = np.array(L.numpy.extract_atom(name)[:n])
-    a = a[np.argsort(ids)]
-    return a[:, :ncol] if a.ndim == 2 else a
-
-
-def _fvec(L, fid, i):
-    return L.extract_fix(fid, 0, 1, i)
+    return open_discs(tmp_path, x, R, RHO, BEAM, DT, vel=vel, bonds=bonds, box=box,
+                      data="poly.data")
 
 
 def _law(c, p):
@@ -96,8 +76,8 @@ def _on_slope(tmp_path, n, s0=-2.0, mu=None):
 
 
 def _com(L, t):
-    m = _atoms(L, "rmass")
-    return (m @ _atoms(L, "x") @ t) / m.sum(), (m @ _atoms(L, "v") @ t) / m.sum()
+    m = sorted_atoms(L, "rmass")
+    return (m @ sorted_atoms(L, "x") @ t) / m.sum(), (m @ sorted_atoms(L, "v") @ t) / m.sum()
 
 
 def test_slope_normal_force(tmp_path):
@@ -110,11 +90,11 @@ def test_slope_normal_force(tmp_path):
     _, v1 = _com(L, t)
     L.command("run 8000")
     _, v2 = _com(L, t)
-    fw = -np.array([_fvec(L, "w", 0), _fvec(L, "w", 1)])       # force on the disc
+    fw = -np.array([fix_vector(L, "w", 0), fix_vector(L, "w", 1)])       # force on the disc
     assert fw @ nrm == pytest.approx(MASS * G * math.cos(THETA), rel=1e-6)
     assert abs(fw @ t) < 1e-9 * MASS * G
     assert (v2 - v1) / 0.8 == pytest.approx(G * math.sin(THETA), rel=1e-6)
-    assert _fvec(L, "w", 5) == 1.0
+    assert fix_vector(L, "w", 5) == 1.0
     L.close()
 
 
@@ -128,7 +108,7 @@ def test_slope_sticks_above_tan(tmp_path):
     L.command("run 10000")
     s2, v2 = _com(L, t)
     assert abs(s2 - s1) < 1e-3 and abs(v2) < 1e-3
-    fw = -np.array([_fvec(L, "w", 0), _fvec(L, "w", 1)])
+    fw = -np.array([fix_vector(L, "w", 0), fix_vector(L, "w", 1)])
     np.testing.assert_allclose(fw, [0.0, 2 * MASS * G], atol=5e-3 * 2 * MASS * G)
     assert fw @ nrm == pytest.approx(2 * MASS * G * math.cos(THETA), rel=1e-3)
     L.close()
@@ -153,8 +133,8 @@ def test_slope_slides_below_tan(tmp_path):
 def _forces_run0(tmp_path, x, wall, extra=""):
     L = _open(tmp_path, x)
     L.commands_string(f"fix w all icedem/wall ks {KS} gamma 10.0 {extra}{wall}\nrun 0\n")
-    f = _atoms(L, "f")
-    nc = _fvec(L, "w", 5)
+    f = sorted_atoms(L, "f")
+    nc = fix_vector(L, "w", 5)
     e = L.extract_fix("w", 0, 0)
     L.close()
     return f, nc, e
@@ -225,7 +205,8 @@ def test_collinear_vertex_equals_plane(tmp_path):
         L.commands_string(f"fix g all gravity {G} vector 0 -1 0\n"
                           f"fix w all icedem/wall ks {KS} gamma 2.0 {wall}\n"
                           "run 5000\n")
-        traj[name] = np.r_[_atoms(L, "x")[0], _atoms(L, "v")[0], _atoms(L, "omega", 3)[0, 2]]
+        traj[name] = np.r_[sorted_atoms(L, "x")[0], sorted_atoms(L, "v")[0],
+                           sorted_atoms(L, "omega", 3)[0, 2]]
         L.close()
     assert traj["p"][0] < -0.1            # it crossed the vertex
     np.testing.assert_allclose(traj["p"], traj["q"], rtol=1e-9, atol=1e-12)
