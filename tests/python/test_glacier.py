@@ -40,7 +40,7 @@ import pytest
 
 from icedem.io import iter_dump
 from icedem.runtime import run_deck
-from icedem_testlib import lammps_error
+from icedem_testlib import glacier_thermo_lines, lammps_error
 
 ROOT = Path(__file__).resolve().parents[2]
 EX = ROOT / "examples" / "glacier"
@@ -86,16 +86,6 @@ def test_ci_glacier_calves_at_least_twice(tmp_path):
     assert n0 - frames[-1].n_atoms == r["melted"] + r["exported"]
 
 
-def _thermo_lines(text):
-    """{step: last thermo line of that step} of a log (the phase-2 columns)."""
-    out = {}
-    for line in text.splitlines():
-        w = line.split()
-        if len(w) == 11 and w[0].isdigit():
-            out[int(w[0])] = line.strip()
-    return out
-
-
 def _restart_pair(tmp_path, extra, gen=("--acceleration", "1000", "--water", "60"), k=4):
     # default: 60 m above the water (the main job: 20 m) and creep at 1000x: the front
     # fails at once
@@ -105,7 +95,7 @@ def _restart_pair(tmp_path, extra, gen=("--acceleration", "1000", "--water", "60
     step0 = 1000    # the first step of phase 2 (the feed's time origin is in the restart file)
     b = _run(tmp_path, {**base, "restart": "mid.restart", "start_seg": k + 1,
                         "dumpfile": "dump.B"}, "log.B")
-    ta, tb = _thermo_lines(a), _thermo_lines(b)
+    ta, tb = glacier_thermo_lines(a), glacier_thermo_lines(b)
     restart_step = step0 + k * 500
     after = sorted(s for s in tb if s >= restart_step)
     return ta, tb, after, restart_step

@@ -29,7 +29,7 @@ import pytest
 from icedem import scene as S
 from icedem.io import iter_dump
 from icedem.runtime import run_deck
-from icedem_testlib import lammps_error
+from icedem_testlib import glacier_thermo_lines, lammps_error
 
 ROOT = Path(__file__).resolve().parents[2]
 EX = ROOT / "examples" / "glacier"
@@ -107,16 +107,6 @@ def test_glacier_on_polyline_bed(tmp_path, name):
         assert 0.99 < dc.min() < 1.5 and lowest[5] < 0.15 and lowest[6] < 0.15
 
 
-def _thermo_lines(text):
-    """{step: last thermo line} of the phase-2 thermo (11 columns) of a log."""
-    out = {}
-    for line in text.splitlines():
-        w = line.split()
-        if len(w) == 11 and w[0].isdigit():
-            out[int(w[0])] = line.strip()
-    return out
-
-
 def test_restart_on_polyline_bed(tmp_path):
     """The glacier on the sill, restarted after phase-2 segment 2 (the bed
     friction history of the polyline wall in the restart file): every thermo
@@ -133,7 +123,7 @@ def test_restart_on_polyline_bed(tmp_path):
         res = run_deck(tmp_path / "in.glacier", tmp_path, nprocs=2, check=False, timeout=300,
                        variables={**base, **extra}, log=f"log.{tag}")
         assert res.returncode == 0 and lammps_error(res.output) is None, res.output[-3000:]
-        logs[tag] = _thermo_lines((tmp_path / f"log.{tag}").read_text())
+        logs[tag] = glacier_thermo_lines((tmp_path / f"log.{tag}").read_text())
     after = sorted(s for s in logs["B"] if s >= 400 + 2 * 200)
     assert after[0] == 800 and after[-1] == 1600, after
     assert all(logs["A"][s] == logs["B"][s] for s in after)
